@@ -11,6 +11,12 @@ endif()
 
 option(MATERIA_TESTS "Build the unit tests" ON)
 option(MATERIA_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(MATERIA_NATIVE "Optimise for this machine's CPU (-march=native: AVX-512/AVX2 and FMA where present)" ON)
+# Results are bitwise the same for any thread count with one build; a build with another
+# MATERIA_NATIVE setting (or on another CPU) rounds differently (fused multiply-adds).
+if(MATERIA_NATIVE)
+  add_compile_options(-march=native -ffp-contract=fast)
+endif()
 
 find_package(OpenMP REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
@@ -28,6 +34,9 @@ if(NOT MATERIA_GIT_COMMIT)
 endif()
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
 set(MATERIA_COMPILER_FLAGS "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}}")
+if(MATERIA_NATIVE)
+  string(APPEND MATERIA_COMPILER_FLAGS " -march=native -ffp-contract=fast")
+endif()
 string(STRIP "${MATERIA_COMPILER_FLAGS}" MATERIA_COMPILER_FLAGS)
 configure_file(src/materia/build_info.hpp.in ${CMAKE_BINARY_DIR}/generated/materia/build_info.hpp @ONLY)
 

@@ -14,22 +14,25 @@ using materia::Vec;
 namespace bc = materia::boundary;
 namespace grid = materia::grid;
 
+/// A grid with every block stored (fields indexed by Grid::node_index).
 template <int D>
-grid::GridGeometry<D> small_grid() {
-  grid::GridGeometry<D> g;
-  g.cell_size = 0.5;
+grid::Grid<D> small_grid() {
+  grid::GridGeometry<D> geo;
+  geo.cell_size = 0.5;
   for (int a = 0; a < D; ++a) {
-    g.origin[a] = -1.0 + a;
-    g.cells[static_cast<std::size_t>(a)] = 4 + a;
+    geo.origin[a] = -1.0 + a;
+    geo.cells[static_cast<std::size_t>(a)] = 4 + a;
   }
+  grid::Grid<D> g(geo);
+  g.activate_all();
   return g;
 }
 
 /// A velocity field with distinct non-zero values on every node and component.
 template <int D>
-std::vector<Vec<D>> field(const grid::GridGeometry<D>& g) {
-  std::vector<Vec<D>> v(static_cast<std::size_t>(g.node_count()));
-  for (Index k = 0; k < g.node_count(); ++k)
+std::vector<Vec<D>> field(const grid::Grid<D>& g) {
+  std::vector<Vec<D>> v(static_cast<std::size_t>(g.size()));
+  for (Index k = 0; k < g.size(); ++k)
     for (int a = 0; a < D; ++a) v[static_cast<std::size_t>(k)][a] = 1.0 + 0.37 * static_cast<Real>(k) + 10.0 * a;
   return v;
 }
@@ -70,11 +73,12 @@ void check_face(int f, bc::WallKind kind, const Vec<D>& wall_velocity = {}) {
   bc::apply_walls(walls, g, v);
   const int a = f / 2;
   const bool low = f % 2 == 0;
-  const int face = low ? 0 : g.cells[static_cast<std::size_t>(a)];
+  const int face = low ? 0 : g.geometry.cells[static_cast<std::size_t>(a)];
   const int out = low ? -1 : 1;
   int face_nodes = 0, ghost_nodes = 0;
-  for (Index k = 0; k < g.node_count(); ++k) {
+  for (Index k = 0; k < g.size(); ++k) {
     auto ijk = g.node_ijk(k);
+    if (!g.in_grid(ijk)) continue;  // block padding
     const int depth = (ijk[static_cast<std::size_t>(a)] - face) * out;
     const Vec<D>& vk = v[static_cast<std::size_t>(k)];
     if (depth < 0) {  // interior side: untouched
@@ -103,7 +107,7 @@ void check_face(int f, bc::WallKind kind, const Vec<D>& wall_velocity = {}) {
   }
   Index layer = 1;
   for (int b = 0; b < D; ++b)
-    if (b != a) layer *= g.nodes(b);
+    if (b != a) layer *= g.geometry.nodes(b);
   EXPECT_EQ(face_nodes, layer);
   EXPECT_EQ(ghost_nodes, grid::ghost_layers * layer);
 }
@@ -134,10 +138,12 @@ TEST(Walls, PrescribedVelocityIsImposed) {
 
 TEST(Walls, ExplicitSmallCase2D) {
   // By hand on a 2 x 2 cell grid with slip at x_min: node (0, j) loses v_x, node (-1, j) mirrors (1, j).
-  grid::GridGeometry<2> g;
-  g.cell_size = 1;
-  g.cells = {2, 2};
-  std::vector<Vec<2>> v(static_cast<std::size_t>(g.node_count()));
+  grid::GridGeometry<2> geo;
+  geo.cell_size = 1;
+  geo.cells = {2, 2};
+  grid::Grid<2> g(geo);
+  g.activate_all();
+  std::vector<Vec<2>> v(static_cast<std::size_t>(g.size()));
   auto at = [&](int i, int j) -> Vec<2>& { return v[static_cast<std::size_t>(g.node_index({i, j}))]; };
   for (int i = -2; i <= 4; ++i)
     for (int j = -2; j <= 4; ++j) {
@@ -161,11 +167,12 @@ TEST(Walls, AllFacesSlipLeavesNoNormalVelocityOnAnyFace) {
   auto v = field(g);
   bc::Walls<3> walls;  // default: slip everywhere
   bc::apply_walls(walls, g, v);
-  for (Index k = 0; k < g.node_count(); ++k) {
+  for (Index k = 0; k < g.size(); ++k) {
     const auto ijk = g.node_ijk(k);
+    if (!g.in_grid(ijk)) continue;  // block padding
     for (int a = 0; a < 3; ++a) {
       const int i = ijk[static_cast<std::size_t>(a)];
-      if (i == 0 || i == g.cells[static_cast<std::size_t>(a)]) {
+      if (i == 0 || i == g.geometry.cells[static_cast<std::size_t>(a)]) {
         EXPECT_EQ(v[static_cast<std::size_t>(k)][a], 0.0);
       }
     }
@@ -195,14 +202,15 @@ void check_fold(int f, bc::WallKind kind, const Vec<D>& wall_velocity, const Vec
   walls[static_cast<std::size_t>(f)].velocity = wall_velocity;
   bc::fold_ghost_mass_momentum(walls, g, mass, momentum, &ext, gravity);
   const int a = f / 2;
-  const int face = f % 2 == 0 ? 0 : g.cells[static_cast<std::size_t>(a)];
+  const int face = f % 2 == 0 ? 0 : g.geometry.cells[static_cast<std::size_t>(a)];
   const int out = f % 2 == 0 ? -1 : 1;
   Real total0 = 0, total = 0;
-  for (Index k = 0; k < g.node_count(); ++k) {
+  for (Index k = 0; k < g.size(); ++k) {
     const auto uk = static_cast<std::size_t>(k);
     total0 += m0[uk];
     total += mass[uk];
     auto ijk = g.node_ijk(k);
+    if (!g.in_grid(ijk)) continue;  // block padding
     const int depth = (ijk[static_cast<std::size_t>(a)] - face) * out;
     if (depth > 0) {  // a ghost: emptied
       ASSERT_EQ(mass[uk], 0.0);
@@ -247,7 +255,7 @@ TEST(WallsFold, MassAndMomentumFoldOntoMirrorNodes) {
 
 TEST(WallsFold, OpenFacesFoldNothing) {
   const auto g = small_grid<2>();
-  std::vector<Real> mass(static_cast<std::size_t>(g.node_count()), 1.0);
+  std::vector<Real> mass(static_cast<std::size_t>(g.size()), 1.0);
   auto momentum = field(g);
   const auto m0 = mass;
   const auto p0 = momentum;
@@ -260,9 +268,11 @@ TEST(WallsFold, OpenFacesFoldNothing) {
 // A particle next to a slip wall, deposited with the quadratic B-spline and folded, gives on every
 // interior node the deposit of the particle plus its mirror image (velocity reflected in the normal).
 TEST(WallsFold, EqualsDepositOfParticlePlusMirrorImage) {
-  grid::GridGeometry<2> g;
-  g.cell_size = 0.1;
-  g.cells = {6, 6};
+  grid::GridGeometry<2> geo;
+  geo.cell_size = 0.1;
+  geo.cells = {6, 6};
+  grid::Grid<2> g(geo);
+  g.activate_all();
   const Real m = 2.0;
   Vec<2> x, v;
   x[0] = 0.03;  // in the first cell from x_min
@@ -272,10 +282,10 @@ TEST(WallsFold, EqualsDepositOfParticlePlusMirrorImage) {
   Vec<2> xi = x, vi = v;  // the image about x = 0
   xi[0] = -x[0];
   vi[0] = -v[0];
-  const auto nn = static_cast<std::size_t>(g.node_count());
+  const auto nn = static_cast<std::size_t>(g.size());
   auto deposit = [&](const Vec<2>& xp, const Vec<2>& vp, std::vector<Real>& mass, std::vector<Vec<2>>& mom) {
     materia::shape::StencilOf<2, materia::shape::BSpline2> st;
-    ASSERT_TRUE((materia::shape::compute_stencil<2, materia::shape::BSpline2>(g, xp, Mat<2>{}, st)));
+    ASSERT_TRUE((materia::shape::compute_stencil<2, materia::shape::BSpline2>(g.geometry, xp, Mat<2>{}, st)));
     for (int n = 0; n < st.size; ++n) {
       const auto k = static_cast<std::size_t>(g.node_index(st.node(n)));
       mass[k] += m * st.w[static_cast<std::size_t>(n)];
@@ -313,8 +323,9 @@ TEST(WallsFold, ForcesFoldOddOnConstrainedComponents) {
     auto walls = all_open<2>();
     walls[2].kind = kind;  // y_min
     bc::fold_ghost_forces(walls, g, force, ext);
-    for (Index k = 0; k < g.node_count(); ++k) {
+    for (Index k = 0; k < g.size(); ++k) {
       auto ijk = g.node_ijk(k);
+      if (!g.in_grid(ijk)) continue;  // block padding
       const int j = ijk[1];
       const auto uk = static_cast<std::size_t>(k);
       if (j < 0) {

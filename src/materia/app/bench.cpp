@@ -139,15 +139,19 @@ int bench(const BenchOptions& o) {
       const scene::Scene s = load_deck(d.toml);
       const BenchResult r = s.dimension == 2 ? bench_scene_2d(s, o.steps) : bench_scene_3d(s, o.steps);
       const double rate = static_cast<double>(r.particles) * static_cast<double>(r.steps) / r.seconds;
+      std::string kernels;  // "name": seconds, ... of the stepping loop
+      for (std::size_t k = 0; k < kernel_names.size(); ++k)
+        kernels += (k ? ", \"" : "\"") + std::string(kernel_names[k]) + "\": " + std::to_string(r.timers.seconds[k]);
       if (o.json) {
         std::printf(
             "{\"case\": \"%s\", \"dim\": %d, \"shape\": \"%s\", \"transfer\": \"%s\", \"scheme\": \"%s\", "
             "\"precision\": \"double\", \"threads\": %d, \"particles\": %zu, \"steps\": %ld, \"seconds\": %.4f, "
             "\"particle_steps_per_second\": %.4e, \"bytes_per_particle\": %.1f, "
-            "\"mean_velocity\": [%.6f, %.6f, %.6f], \"velocity_rms\": %.8f}\n",
+            "\"mean_velocity\": [%.6f, %.6f, %.6f], \"velocity_rms\": %.8f, \"kernel_seconds\": {%s}}\n",
             d.label.c_str(), s.dimension, scene::shape_name(s.shape), scene::transfer_name(s.settings.transfer),
             scene::scheme_name(s.settings.scheme), omp_get_max_threads(), r.particles, r.steps, r.seconds, rate,
-            r.bytes_per_particle, r.mean_velocity[0], r.mean_velocity[1], r.mean_velocity[2], r.velocity_rms);
+            r.bytes_per_particle, r.mean_velocity[0], r.mean_velocity[1], r.mean_velocity[2], r.velocity_rms,
+            kernels.c_str());
       } else {
         std::printf(
             "%-22s %dD %-8s %-4s %-4s double %2d threads %9zu particles %5ld steps  %8.3f s  %.3e "
@@ -155,6 +159,11 @@ int bench(const BenchOptions& o) {
             d.label.c_str(), s.dimension, scene::shape_name(s.shape), scene::transfer_name(s.settings.transfer),
             scene::scheme_name(s.settings.scheme), omp_get_max_threads(), r.particles, r.steps, r.seconds, rate,
             r.bytes_per_particle);
+        if (o.profile)
+          for (std::size_t k = 0; k < kernel_names.size(); ++k)
+            std::printf("    %-10s %8.3f s  %5.1f %%  %7.1f ns/particle-step\n", kernel_names[k], r.timers.seconds[k],
+                        100 * r.timers.seconds[k] / r.seconds,
+                        1e9 * r.timers.seconds[k] / (static_cast<double>(r.particles) * static_cast<double>(r.steps)));
       }
       std::fflush(stdout);
     }

@@ -10,6 +10,7 @@ struct BenchOptions {
   long steps = 100;
   std::string precision = "double";
   bool json = false;
+  bool profile = false;  ///< also print the seconds per kernel
 };
 
 /// Runs the benchmark cases; returns the exit code.

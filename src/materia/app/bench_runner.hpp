@@ -18,6 +18,7 @@ struct BenchResult {
   double bytes_per_particle = 0;  ///< peak resident memory / particles
   std::array<double, 3> mean_velocity{};
   double velocity_rms = 0;  ///< RMS of particle velocities about their mean
+  KernelTimers timers;      ///< seconds per kernel of the stepping loop
 };
 
 /// Peak resident memory of this process (bytes).
@@ -36,6 +37,7 @@ BenchResult bench_loop(const scene::Scene& sc, long steps) {
   for (long k = 0; k < steps; ++k) solver::step<D, S>(*sim, solver::stable_time_step(*sim));
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.steps = steps;
+  r.timers = sim->timers;
   r.bytes_per_particle = peak_resident_bytes() / static_cast<double>(r.particles);
   // Moments of the particle velocities (all particles of the decks have the same mass).
   const auto& v = sim->particles.velocity;

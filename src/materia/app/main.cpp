@@ -77,6 +77,7 @@ int main(int argc, char** argv) {
   bench->add_option("--steps", bo.steps, "steps per case [default: 100]")->check(CLI::PositiveNumber);
   bench->add_option("--precision", bo.precision, "double (single is not built yet)");
   bench->add_flag("--json", bo.json, "one JSON object per line per result");
+  bench->add_flag("--profile", bo.profile, "also print the wall time of each kernel of the step");
 
   std::string topic;
   auto* lst = cli.add_subcommand(

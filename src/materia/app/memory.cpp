@@ -26,23 +26,41 @@ MemoryEstimate estimate_memory(const scene::Scene& s) {
                                  : D == 2 ? particles::ParticleSet<2>::bytes_per_particle()
                                           : particles::ParticleSet<3>::bytes_per_particle()) +
                                 400.0;  // one output frame: ~40 numbers, base64 encoded
-  m.grid = nodes * node_bytes;
-  double count = 0;
+  // The grid is sparse: blocks of 8^D nodes where particles are (grid/grid.hpp), plus a 4-byte
+  // slot per block of the whole domain and per particle block (the tables of the sort). The
+  // blocks are estimated from each body's bounding box at the start, one block of margin each way.
+  const double block_nodes = std::pow(8.0, D);
+  double domain_blocks = 1;
+  for (int a = 0; a < D; ++a)
+    domain_blocks *= std::ceil((cells[static_cast<std::size_t>(a)] + 1.0 + 2 * grid::ghost_layers) / 8);
+  double count = 0, body_blocks = 0;
   for (const auto& b : s.bodies) {
+    std::vector<Real> lo, hi;
     if (b.geometry.kind == scene::Geometry::Kind::file) {
       count += static_cast<double>(b.geometry.points.size());
-      continue;
+      lo.assign(static_cast<std::size_t>(D), 1e300);
+      hi.assign(static_cast<std::size_t>(D), -1e300);
+      for (const auto& pt : b.geometry.points)
+        for (int a = 0; a < D; ++a) {
+          lo[static_cast<std::size_t>(a)] = std::min(lo[static_cast<std::size_t>(a)], pt[static_cast<std::size_t>(a)]);
+          hi[static_cast<std::size_t>(a)] = std::max(hi[static_cast<std::size_t>(a)], pt[static_cast<std::size_t>(a)]);
+        }
+    } else {
+      b.geometry.bounds(D, lo, hi);
     }
-    std::vector<Real> lo, hi;
-    b.geometry.bounds(D, lo, hi);
-    double n = 1;
+    double n = 1, blocks = 1;
     for (int a = 0; a < D; ++a) {
       const auto ua = static_cast<std::size_t>(a);
       const double l = std::max(lo[ua], s.origin[ua]), h = std::min(hi[ua], s.origin[ua] + s.size[ua]);
-      n *= std::max(0.0, std::ceil((h - l) / s.cell_size) + 1) * b.particles_per_cell;
+      const double c = std::max(0.0, std::ceil((h - l) / s.cell_size) + 1);
+      if (b.geometry.kind != scene::Geometry::Kind::file) n *= c * b.particles_per_cell;
+      blocks *= std::ceil(c / 8) + 2;
     }
-    count += n;
+    if (b.geometry.kind != scene::Geometry::Kind::file) count += n;
+    body_blocks += blocks;
   }
+  m.grid = std::min(body_blocks, domain_blocks) * block_nodes * node_bytes + 8.0 * domain_blocks;
+  if (s.output.grid) m.grid += nodes * 7 * 8 * 3;  // the dense grid image of each frame, while it is written
   m.particles = count * particle_bytes;
   return m;
 }

@@ -26,41 +26,67 @@ struct FaceCondition {
 template <int D>
 using Walls = std::array<FaceCondition<D>, 2 * D>;
 
-/// Calls fn(k, mirror, depth, condition, normal) for every node on a non-open face (depth 0, where
-/// mirror == k) and on its ghost layers (depth 1..ghost_layers outside), face by face in the order
-/// x_min, x_max, y_min, ...; `mirror` is the storage index of the node reflected about the face.
-/// Only the face's layers are visited (over the whole extent of the other directions, ghosts included,
-/// so edges and corners are settled by successive faces).
+/// Calls fn(k, mirror, depth, condition, normal) for every stored node on a non-open face (depth 0,
+/// where mirror == k) and on its ghost layers (depth 1..ghost_layers outside), face by face in the
+/// order x_min, x_max, y_min, ...; `mirror` is the storage index of the node reflected about the
+/// face. Only the face's layers are visited (over the whole extent of the other directions, ghosts
+/// included, so edges and corners are settled by successive faces). The mirror's block is active
+/// whenever the ghost's is (grid::activate_blocks); a ghost whose mirror is not stored is skipped.
 template <int D, class Fn>
-void for_each_wall_node(const Walls<D>& walls, const grid::GridGeometry<D>& geo, Fn&& fn) {
-  std::array<Index, D> stride{};
-  stride[D - 1] = 1;
-  for (int b = D - 2; b >= 0; --b)
-    stride[static_cast<std::size_t>(b)] = stride[static_cast<std::size_t>(b + 1)] * geo.nodes(b + 1);
+void for_each_wall_node(const Walls<D>& walls, const grid::Grid<D>& g, Fn&& fn) {
+  using G = grid::Grid<D>;
+  constexpr int B = G::block_nodes;
+  constexpr int layer_nodes = G::nodes_per_block / B;
+  const auto& geo = g.geometry;
   for (int f = 0; f < 2 * D; ++f) {
     const FaceCondition<D>& c = walls[static_cast<std::size_t>(f)];
     if (c.kind == WallKind::open) continue;
     const int a = f / 2;  // normal direction
     const bool low = (f % 2) == 0;
-    const int face = low ? 0 : geo.cells[static_cast<std::size_t>(a)];
+    const int face = (low ? 0 : geo.cells[static_cast<std::size_t>(a)]) + grid::ghost_layers;  // node coordinate g
     const int out = low ? -1 : 1;  // direction pointing out of the domain
-    const Index layer_nodes = geo.node_count() / geo.nodes(a);
     for (int depth = 0; depth <= grid::ghost_layers; ++depth) {
-      const Index offset = (face + out * depth + grid::ghost_layers) * stride[static_cast<std::size_t>(a)];
-      const Index shift = 2 * depth * out * stride[static_cast<std::size_t>(a)];
-      for (Index q = 0; q < layer_nodes; ++q) {
-        // q enumerates the other directions; rebuild the storage index with the layer inserted.
-        Index k = offset, r = q;
-        for (int b = D - 1; b >= 0; --b) {
-          if (b == a) continue;
-          const Index n = geo.nodes(b);
-          k += (r % n) * stride[static_cast<std::size_t>(b)];
-          r /= n;
+      const int gk = face + out * depth, gm = face - out * depth;
+      for (std::size_t slot = 0; slot < g.active.size(); ++slot) {
+        auto bc = g.block_coord(g.active[slot]);
+        if (bc[static_cast<std::size_t>(a)] != gk / B) continue;
+        bc[static_cast<std::size_t>(a)] = gm / B;
+        const std::int32_t mslot = g.slot_of[static_cast<std::size_t>(g.block_key(bc))];
+        if (mslot == G::no_slot) continue;
+        bc[static_cast<std::size_t>(a)] = gk / B;
+        for (int q = 0; q < layer_nodes; ++q) {
+          // q enumerates the block's other directions; rebuild the local index with the layer inserted.
+          Index lk = 0, lm = 0;
+          int r = q;
+          bool inside = true;
+          std::array<int, D> l{};
+          for (int b = D - 1; b >= 0; --b) {
+            if (b == a) continue;
+            l[static_cast<std::size_t>(b)] = r % B;
+            r /= B;
+            const int gb = bc[static_cast<std::size_t>(b)] * B + l[static_cast<std::size_t>(b)];
+            inside = inside && gb < geo.nodes(b);
+          }
+          if (!inside) continue;
+          for (int b = 0; b < D; ++b) {
+            lk = lk * B + (b == a ? gk % B : l[static_cast<std::size_t>(b)]);
+            lm = lm * B + (b == a ? gm % B : l[static_cast<std::size_t>(b)]);
+          }
+          fn(static_cast<std::size_t>(static_cast<Index>(slot) * G::nodes_per_block + lk),
+             static_cast<std::size_t>(static_cast<Index>(mslot) * G::nodes_per_block + lm), depth, c, a);
         }
-        fn(static_cast<std::size_t>(k), static_cast<std::size_t>(k - shift), depth, c, a);
       }
     }
   }
+}
+
+/// The upper faces whose ghost layers need their mirror blocks activated (every non-open one).
+template <int D>
+std::vector<int> mirrored_faces(const Walls<D>& walls) {
+  std::vector<int> f;
+  for (int a = 0; a < D; ++a)
+    if (walls[static_cast<std::size_t>(2 * a + 1)].kind != WallKind::open) f.push_back(2 * a + 1);
+  return f;
 }
 
 /// Which components of a face's condition are fixed to the wall value (reflected odd on the ghosts):
@@ -77,8 +103,8 @@ inline bool constrained(const FaceCondition<D>& c, int normal, int b) {
 /// components of a slip wall even (v_ghost = v_mirror). So B-spline, GIMP and CPDI stencils that
 /// reach past the face interpolate the velocity of the symmetric extension of the body.
 template <int D>
-void apply_walls(const Walls<D>& walls, const grid::GridGeometry<D>& geo, std::vector<Vec<D>>& v) {
-  for_each_wall_node(walls, geo, [&](std::size_t k, std::size_t m, int depth, const FaceCondition<D>& c, int a) {
+void apply_walls(const Walls<D>& walls, const grid::Grid<D>& g, std::vector<Vec<D>>& v) {
+  for_each_wall_node(walls, g, [&](std::size_t k, std::size_t m, int depth, const FaceCondition<D>& c, int a) {
     Vec<D>& vk = v[k];
     for (int b = 0; b < D; ++b) {
       if (depth == 0) {
@@ -100,10 +126,10 @@ void apply_walls(const Walls<D>& walls, const grid::GridGeometry<D>& geo, std::v
 /// folded mass: -2 m_ghost g on constrained components. Faces are folded in order, so corner ghosts reach
 /// the interior through two reflections.
 template <int D>
-void fold_ghost_mass_momentum(const Walls<D>& walls, const grid::GridGeometry<D>& geo, std::vector<Real>& mass,
+void fold_ghost_mass_momentum(const Walls<D>& walls, const grid::Grid<D>& g, std::vector<Real>& mass,
                               std::vector<Vec<D>>& momentum, std::vector<Vec<D>>* external_force = nullptr,
                               const Vec<D>& gravity = Vec<D>{}) {
-  for_each_wall_node(walls, geo, [&](std::size_t k, std::size_t m, int depth, const FaceCondition<D>& c, int a) {
+  for_each_wall_node(walls, g, [&](std::size_t k, std::size_t m, int depth, const FaceCondition<D>& c, int a) {
     if (depth == 0) return;
     const Real mk = mass[k];
     if (mk == 0) return;
@@ -124,9 +150,9 @@ void fold_ghost_mass_momentum(const Walls<D>& walls, const grid::GridGeometry<D>
 /// Fold the internal and external (body) forces that P2G left on the ghost layers onto their mirror nodes
 /// (the image's force is reflected: odd on constrained components, even on free ones), and clear the ghosts.
 template <int D>
-void fold_ghost_forces(const Walls<D>& walls, const grid::GridGeometry<D>& geo, std::vector<Vec<D>>& force,
+void fold_ghost_forces(const Walls<D>& walls, const grid::Grid<D>& g, std::vector<Vec<D>>& force,
                        std::vector<Vec<D>>& external_force) {
-  for_each_wall_node(walls, geo, [&](std::size_t k, std::size_t m, int depth, const FaceCondition<D>& c, int a) {
+  for_each_wall_node(walls, g, [&](std::size_t k, std::size_t m, int depth, const FaceCondition<D>& c, int a) {
     if (depth == 0) return;
     for (int b = 0; b < D; ++b) {
       const Real s = constrained(c, a, b) ? Real(-1) : Real(1);

@@ -9,7 +9,8 @@
 
 namespace materia::io {
 
-/// Node mass (kg), velocity after the last grid update (m/s) and force (N) on nodes 0..cells.
+/// Node mass (kg), velocity after the last grid update (m/s) and force (N) on nodes 0..cells, as a
+/// dense image: nodes of blocks the sparse grid did not store are written as empty (zero).
 template <int D>
 std::string grid_vti(const grid::Grid<D>& g) {
   const auto& geo = g.geometry;
@@ -22,11 +23,12 @@ std::string grid_vti(const grid::Grid<D>& g) {
         std::array<int, D> ijk{};
         const int idx[3] = {i, j, k};
         for (int a = 0; a < D; ++a) ijk[static_cast<std::size_t>(a)] = idx[a];
-        const auto q = static_cast<std::size_t>(geo.node_index(ijk));
-        mass.push_back(g.mass[q]);
+        const Index q = g.node_index(ijk);  // -1 where no particle reached: an empty node
+        const auto k = static_cast<std::size_t>(q);
+        mass.push_back(q < 0 ? 0.0 : g.mass[k]);
         for (int a = 0; a < 3; ++a) {
-          vel.push_back(a < D ? g.velocity_new[q][a] : 0.0);
-          force.push_back(a < D ? g.force[q][a] : 0.0);
+          vel.push_back(q >= 0 && a < D ? g.velocity_new[k][a] : 0.0);
+          force.push_back(q >= 0 && a < D ? g.force[k][a] : 0.0);
         }
       }
   std::ostringstream s;

@@ -1,8 +1,10 @@
 // Particle fields as a VTK XML unstructured grid (.vtu, inline binary), one VTK_VERTEX per particle.
 #pragma once
+#include <algorithm>
 #include <set>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "materia/io/files.hpp"
@@ -60,14 +62,31 @@ std::vector<double> mat9(const std::vector<Mat<D>>& f, double pad_diagonal) {
 
 /// The .vtu document of the particles, with the fields named in `fields` (docs/output.md).
 /// In 2D the out-of-plane components of stress are 0 and F_zz = 1 (plane strain).
+/// Particles are written in id order: the solver reorders its arrays by grid block
+/// (solver::sort_particles), and a file's point k is then still the same particle in every frame.
 template <int D>
 std::string particles_vtu(const particles::ParticleSet<D>& p, const std::set<std::string>& fields) {
   const std::size_t n = p.size();
+  std::vector<std::size_t> perm;  // perm[k]: the index of the k-th particle by id (empty: identity)
+  if (!std::is_sorted(p.id.begin(), p.id.end())) {
+    perm.resize(n);
+    for (std::size_t k = 0; k < n; ++k) perm[k] = k;
+    std::sort(perm.begin(), perm.end(), [&](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; });
+  }
+  // A field in id order (a copy only when the arrays are not in id order).
+  auto by_id = [&](const auto& v) {
+    std::remove_cvref_t<decltype(v)> out;
+    if (perm.empty()) return v;
+    out.resize(n);
+    for (std::size_t k = 0; k < n; ++k) out[k] = v[perm[k]];
+    return out;
+  };
+  auto at = [&](std::size_t k) { return perm.empty() ? k : perm[k]; };
   std::ostringstream s;
   s << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
        "header_type=\"UInt64\">\n  <UnstructuredGrid>\n    <Piece NumberOfPoints=\""
     << n << "\" NumberOfCells=\"" << n << "\">\n      <Points>\n";
-  detail::data_array(s, "position", 3, detail::vec3<D>(p.position));
+  detail::data_array(s, "position", 3, detail::vec3<D>(by_id(p.position)));
   s << "      </Points>\n      <Cells>\n";
   std::vector<std::int64_t> conn(n), offsets(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -79,34 +98,34 @@ std::string particles_vtu(const particles::ParticleSet<D>& p, const std::set<std
   detail::data_array(s, "types", 1, std::vector<std::uint8_t>(n, 1));  // VTK_VERTEX
   s << "      </Cells>\n      <PointData>\n";
   auto want = [&](const char* f) { return fields.count(f) > 0; };
-  if (want("id")) detail::data_array(s, "id", 1, p.id);
-  if (want("body")) detail::data_array(s, "body", 1, p.body);
-  if (want("material")) detail::data_array(s, "material", 1, p.material);
-  if (want("mass")) detail::data_array(s, "mass", 1, p.mass);
-  if (want("velocity")) detail::data_array(s, "velocity", 3, detail::vec3<D>(p.velocity));
+  if (want("id")) detail::data_array(s, "id", 1, by_id(p.id));
+  if (want("body")) detail::data_array(s, "body", 1, by_id(p.body));
+  if (want("material")) detail::data_array(s, "material", 1, by_id(p.material));
+  if (want("mass")) detail::data_array(s, "mass", 1, by_id(p.mass));
+  if (want("velocity")) detail::data_array(s, "velocity", 3, detail::vec3<D>(by_id(p.velocity)));
   if (want("displacement")) {
     std::vector<Vec<D>> u(n);
-    for (std::size_t i = 0; i < n; ++i) u[i] = p.position[i] - p.position0[i];
+    for (std::size_t k = 0; k < n; ++k) u[k] = p.position[at(k)] - p.position0[at(k)];
     detail::data_array(s, "displacement", 3, detail::vec3<D>(u));
   }
-  if (want("stress")) detail::data_array(s, "stress", 9, detail::mat9<D>(p.stress, 0.0));
+  if (want("stress")) detail::data_array(s, "stress", 9, detail::mat9<D>(by_id(p.stress), 0.0));
   if (want("deformation_gradient"))
-    detail::data_array(s, "deformation_gradient", 9, detail::mat9<D>(p.deformation, 1.0));
+    detail::data_array(s, "deformation_gradient", 9, detail::mat9<D>(by_id(p.deformation), 1.0));
   std::vector<double> scalar(n);
   if (want("J")) {
-    for (std::size_t i = 0; i < n; ++i) scalar[i] = det(p.deformation[i]);
+    for (std::size_t k = 0; k < n; ++k) scalar[k] = det(p.deformation[at(k)]);
     detail::data_array(s, "J", 1, scalar);
   }
   if (want("volume")) {
-    for (std::size_t i = 0; i < n; ++i) scalar[i] = p.volume(i);
+    for (std::size_t k = 0; k < n; ++k) scalar[k] = p.volume(at(k));
     detail::data_array(s, "volume", 1, scalar);
   }
   if (want("pressure")) {
-    for (std::size_t i = 0; i < n; ++i) scalar[i] = -trace(p.stress[i]) / D;
+    for (std::size_t k = 0; k < n; ++k) scalar[k] = -trace(p.stress[at(k)]) / D;
     detail::data_array(s, "pressure", 1, scalar);
   }
   if (want("strain_energy_density")) {
-    for (std::size_t i = 0; i < n; ++i) scalar[i] = p.strain_energy[i] / p.volume0[i];
+    for (std::size_t k = 0; k < n; ++k) scalar[k] = p.strain_energy[at(k)] / p.volume0[at(k)];
     detail::data_array(s, "strain_energy_density", 1, scalar);
   }
   s << "      </PointData>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";

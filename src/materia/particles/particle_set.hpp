@@ -23,10 +23,13 @@ struct ParticleSet {
   std::vector<Mat<D>> velocity_gradient;  ///< 1/s, L = grad v from the grid (last step)
   std::vector<Mat<D>> deformation;        ///< F, deformation gradient
   std::vector<Mat<D>> stress;             ///< Pa, Cauchy stress sigma (in-plane part in 2D)
-  std::vector<Mat<D>> domain0;            ///< m, half-domain vectors r_a^0 as columns (GIMP, CPDI)
-  std::vector<Vec<D>> body_force;         ///< m/s^2, body force per unit mass (loads)
+  std::vector<Mat<D>> domain0;            ///< m, half-domain vectors r_a^0 as columns (GIMP, CPDI only)
+  std::vector<Vec<D>> body_force;         ///< m/s^2, body force per unit mass (only with loads)
   std::vector<Real> strain_energy;        ///< J, stored energy of the particle V0 W
   std::vector<Real> dissipated_energy;    ///< J, energy dissipated by viscosity so far
+
+  /// Whether domain0 is stored (the shapes that read a particle domain: gimp, cpgimp, cpdi).
+  bool keep_domain = true;
 
   std::size_t size() const { return id.size(); }
   Real volume(std::size_t i) const { return volume0[i] * det(deformation[i]); }
@@ -46,15 +49,40 @@ struct ParticleSet {
     velocity_gradient.push_back(Mat<D>{});
     deformation.push_back(Mat<D>::identity());
     stress.push_back(Mat<D>{});
-    domain0.push_back(half_domain);
-    body_force.push_back(Vec<D>{});
+    if (keep_domain) domain0.push_back(half_domain);
     strain_energy.push_back(0);
     dissipated_energy.push_back(0);
   }
 
-  /// Bytes held per particle (for the memory estimate).
+  /// Bytes held per particle (for the memory estimate), with the optional domain.
   static constexpr std::size_t bytes_per_particle() {
-    return sizeof(Index) + 2 * sizeof(std::int32_t) + 4 * sizeof(Real) + 4 * sizeof(Vec<D>) + 5 * sizeof(Mat<D>);
+    return sizeof(Index) + 2 * sizeof(std::int32_t) + 4 * sizeof(Real) + 3 * sizeof(Vec<D>) + 5 * sizeof(Mat<D>);
+  }
+
+  /// Reorder every array: new particle j is old particle order[j] (a permutation). In place, by
+  /// following the permutation's cycles, so no array is ever held twice.
+  void permute(const std::vector<std::uint32_t>& order) {
+    std::vector<bool> done(order.size());
+    auto apply = [&](auto& v) {
+      if (v.size() != order.size()) return;  // an optional array that is not stored
+      std::fill(done.begin(), done.end(), false);
+      for (std::size_t j = 0; j < order.size(); ++j) {
+        if (done[j]) continue;
+        auto first = v[j];
+        std::size_t k = j;
+        while (true) {
+          done[k] = true;
+          const std::size_t next = order[k];
+          if (next == j) break;
+          v[k] = v[next];
+          k = next;
+        }
+        v[k] = first;
+      }
+    };
+    apply(id), apply(body), apply(material), apply(mass), apply(volume0), apply(position), apply(position0);
+    apply(velocity), apply(affine), apply(velocity_gradient), apply(deformation), apply(stress), apply(domain0);
+    apply(body_force), apply(strain_energy), apply(dissipated_energy);
   }
 };
 

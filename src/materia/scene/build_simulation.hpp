@@ -159,11 +159,13 @@ std::unique_ptr<solver::Simulation<D>> build_simulation(const Scene& s) {
   set.damping = s.settings.damping;
   set.end_time = s.settings.end_time;
   set.time_step = s.settings.time_step;
+  sim->particles.keep_domain = s.shape == ShapeKind::gimp || s.shape == ShapeKind::cpgimp || s.shape == ShapeKind::cpdi;
   seed_particles(s, *sim);
   sim->groups = solver::group_by_material(sim->particles, sim->materials.size());
   sim->walls = [&s](Real t) { return walls_at<D>(s, t); };
   if (!s.loads.empty()) {
     sim->loads = [&s](Real t, particles::ParticleSet<D>& p) {
+      p.body_force.resize(p.size());
       for (std::size_t i = 0; i < p.size(); ++i) {
         p.body_force[i] = Vec<D>{};
         ExprVars v;

@@ -50,7 +50,8 @@ inline constexpr bool is_tensor_product = !std::is_same_v<S, Cpdi>;
 /// Stencil of a particle at x (m). `domain` holds the particle's half-domain vectors as columns
 /// (m): GIMP reads its diagonal as half-lengths, CPDI its columns r_a (current configuration).
 /// Returns false if a CPDI or cpGIMP domain spans more nodes than the stencil holds.
-template <int D, class S>
+/// With Grad = false the tensor-product shapes leave g unset (passes that read only w).
+template <int D, class S, bool Grad = true>
 bool compute_stencil(const grid::GridGeometry<D>& geo, const Vec<D>& x, const Mat<D>& domain, StencilOf<D, S>& st) {
   constexpr int W = S::width;
   const Real inv_h = Real(1) / geo.cell_size;
@@ -63,17 +64,20 @@ bool compute_stencil(const grid::GridGeometry<D>& geo, const Vec<D>& x, const Ma
       const Real xi = (x[a] - geo.origin[a]) * inv_h;
       S::weights(xi, domain(a, a) * inv_h, st.base[static_cast<std::size_t>(a)], w1[a], dw1[a]);
     }
+#pragma GCC unroll 64
     for (int n = 0; n < StencilOf<D, S>::size; ++n) {
       const auto o = StencilOf<D, S>::offset(n);
       Real w = 1;
-      Vec<D> g = Vec<D>::filled(inv_h);
-      for (int a = 0; a < D; ++a) {
-        const int k = o[static_cast<std::size_t>(a)];
-        w *= w1[a][k];
-        for (int b = 0; b < D; ++b) g[b] *= (a == b ? dw1[a][k] : w1[a][k]);
-      }
+      for (int a = 0; a < D; ++a) w *= w1[a][o[static_cast<std::size_t>(a)]];
       st.w[static_cast<std::size_t>(n)] = w;
-      st.g[static_cast<std::size_t>(n)] = g;
+      if constexpr (Grad) {
+        Vec<D> g = Vec<D>::filled(inv_h);
+        for (int a = 0; a < D; ++a) {
+          const int k = o[static_cast<std::size_t>(a)];
+          for (int b = 0; b < D; ++b) g[b] *= (a == b ? dw1[a][k] : w1[a][k]);
+        }
+        st.g[static_cast<std::size_t>(n)] = g;
+      }
     }
     return true;
   } else {

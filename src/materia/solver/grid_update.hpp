@@ -1,5 +1,7 @@
 // Grid verbs of the step: nodal velocities, the momentum update, and the work of external forces.
 #pragma once
+#include <vector>
+
 #include "materia/grid/grid.hpp"
 
 namespace materia::solver {
@@ -8,6 +10,7 @@ namespace materia::solver {
 template <int D>
 void grid_velocities(grid::Grid<D>& g) {
   const Index n = g.size();
+#pragma omp parallel for schedule(static)
   for (Index k = 0; k < n; ++k) {
     const auto i = static_cast<std::size_t>(k);
     g.velocity[i] = g.mass[i] > 0 ? (Real(1) / g.mass[i]) * g.momentum[i] : Vec<D>{};
@@ -18,6 +21,7 @@ void grid_velocities(grid::Grid<D>& g) {
 template <int D>
 void integrate_grid(grid::Grid<D>& g, const Vec<D>& gravity, Real damping, Real dt) {
   const Index n = g.size();
+#pragma omp parallel for schedule(static)
   for (Index k = 0; k < n; ++k) {
     const auto i = static_cast<std::size_t>(k);
     if (g.mass[i] > 0) {
@@ -35,16 +39,29 @@ struct GridWork {
   Real damping = 0;   ///< energy removed by damping: sum_i m_i damping v_i . (v_i + v_new_i)/2 dt
 };
 
+/// Summed block by block (partials in parallel, then added in block order), so the total does not
+/// depend on the thread count.
 template <int D>
 GridWork grid_work(const grid::Grid<D>& g, const Vec<D>& gravity, Real damping, Real dt) {
+  constexpr Index npb = grid::Grid<D>::nodes_per_block;
+  const auto nb = static_cast<std::ptrdiff_t>(g.active.size());
+  std::vector<GridWork> part(g.active.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t b = 0; b < nb; ++b) {
+    GridWork w;
+    for (Index k = b * npb; k < (b + 1) * npb; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      if (g.mass[i] <= 0) continue;
+      const Vec<D> v_mid = Real(0.5) * (g.velocity[i] + g.velocity_new[i]);
+      w.external += dt * dot(g.external_force[i] + g.mass[i] * gravity, v_mid);
+      w.damping += dt * damping * g.mass[i] * dot(g.velocity[i], v_mid);
+    }
+    part[static_cast<std::size_t>(b)] = w;
+  }
   GridWork w;
-  const Index n = g.size();
-  for (Index k = 0; k < n; ++k) {
-    const auto i = static_cast<std::size_t>(k);
-    if (g.mass[i] <= 0) continue;
-    const Vec<D> v_mid = Real(0.5) * (g.velocity[i] + g.velocity_new[i]);
-    w.external += dt * dot(g.external_force[i] + g.mass[i] * gravity, v_mid);
-    w.damping += dt * damping * g.mass[i] * dot(g.velocity[i], v_mid);
+  for (const GridWork& p : part) {
+    w.external += p.external;
+    w.damping += p.damping;
   }
   return w;
 }

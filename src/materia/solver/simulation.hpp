@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "materia/boundary/walls.hpp"
+#include "materia/core/kernel_timers.hpp"
 #include "materia/grid/grid.hpp"
 #include "materia/grid/particle_blocks.hpp"
 #include "materia/materials/material.hpp"
@@ -21,6 +22,9 @@ struct Simulation {
   grid::Grid<D> grid;
   particles::ParticleSet<D> particles;
   grid::ParticleBlocks<D> blocks;  ///< particles binned by grid block at the start of each step
+  /// Steps between reorderings of the particle arrays by block (binning itself runs every step).
+  long sort_interval = 16;
+  KernelTimers timers;  ///< wall time per kernel of the step
   std::vector<materials::Material> materials;
   std::vector<materials::MaterialGroup> groups;
   std::vector<std::string> body_names;
@@ -40,6 +44,24 @@ struct Simulation {
 };
 
 /// Group particles by material, in particle order (call after seeding or reordering).
+template <int D>
+std::vector<materials::MaterialGroup> group_by_material(const particles::ParticleSet<D>& p, std::size_t materials);
+
+/// Bin the particles by grid block; every sort_interval steps also reorder the particle arrays in
+/// block order (ids are kept; outputs are written in id order), so that each block's particles lie
+/// contiguous in memory.
+template <int D>
+void sort_particles(Simulation<D>& sim) {
+  grid::bin_particles(sim.geometry(), sim.particles.position, sim.blocks);
+  if (sim.sort_interval <= 0 || sim.step % sim.sort_interval != 0) return;
+  bool sorted = true;
+  for (std::size_t j = 0; j < sim.blocks.order.size() && sorted; ++j) sorted = sim.blocks.order[j] == j;
+  if (sorted) return;
+  sim.particles.permute(sim.blocks.order);
+  for (std::size_t j = 0; j < sim.blocks.order.size(); ++j) sim.blocks.order[j] = static_cast<std::uint32_t>(j);
+  sim.groups = group_by_material(sim.particles, sim.materials.size());
+}
+
 template <int D>
 std::vector<materials::MaterialGroup> group_by_material(const particles::ParticleSet<D>& p, std::size_t materials) {
   std::vector<materials::MaterialGroup> groups(materials);

@@ -16,6 +16,7 @@ namespace materia::solver {
 template <int D, class S>
 void step(Simulation<D>& sim, Real dt) {
   using transfer::Advect;
+  using transfer::Deposit;
   auto& g = sim.grid;
   auto& p = sim.particles;
   const auto& set = sim.settings;
@@ -24,53 +25,81 @@ void step(Simulation<D>& sim, Real dt) {
   // with the first, the updated (and remapped) one with the second.
   const boundary::Walls<D> walls = sim.walls(sim.time), walls_new = sim.walls(sim.time + dt);
   const transfer::VelocityUpdate update{set.transfer, set.flip_ratio};
-  if (sim.loads) sim.loads(sim.time, p);
+  const bool body = static_cast<bool>(sim.loads);
+  if (body) sim.loads(sim.time, p);
 
-  grid::bin_particles(g.geometry, p.position, sim.blocks);  // positions fixed until the last pass
-  grid::clear_grid(g);
-  transfer::p2g_momentum<D, S>(p, sim.blocks, g, set.transfer);
-  boundary::fold_ghost_mass_momentum(walls, g.geometry, g.mass, g.momentum, &g.external_force, gravity);
-  grid_velocities(g);
-  boundary::apply_walls(walls, g.geometry, g.velocity);
-  if (set.scheme == transfer::Scheme::usf) {
-    transfer::g2p_velocity_gradient<D, S>(g, p, set.transfer, dt, Advect::none);
-    materials::update_stress(sim.materials, sim.groups, p, dt);
+  auto timed = [&](Kernel k, auto&& verb) {
+    ScopedTimer t(sim.timers, k);
+    verb();
+  };
+  timed(Kernel::sort, [&] { sort_particles(sim); });  // positions fixed until the last pass
+  timed(Kernel::activate, [&] { grid::activate_blocks(sim.blocks, g, boundary::mirrored_faces(walls)); });
+  // USF updates the stress between the two deposits; USL and MUSL deposit everything at once.
+  const bool usf = set.scheme == transfer::Scheme::usf;
+  auto deposit = [&](Deposit what) {
+    timed(Kernel::p2g, [&] { transfer::p2g<D, S>(p, sim.blocks, g, set.transfer, what, body); });
+  };
+  auto stress = [&] { timed(Kernel::stress, [&] { materials::update_stress(sim.materials, sim.groups, p, dt); }); };
+  auto g2p_velocity = [&](Advect a) {
+    timed(Kernel::g2p, [&] { transfer::g2p_velocity<D, S>(g, sim.blocks, p, update, dt, a); });
+  };
+  auto g2p_gradient = [&](Advect a) {
+    timed(Kernel::g2p, [&] { transfer::g2p_velocity_gradient<D, S>(g, sim.blocks, p, set.transfer, dt, a); });
+  };
+  auto grid_solve = [&](auto&& verbs) { timed(Kernel::grid, verbs); };
+
+  deposit(usf ? Deposit::momentum : Deposit::all);
+  grid_solve([&] {
+    boundary::fold_ghost_mass_momentum(walls, g, g.mass, g.momentum, &g.external_force, gravity);
+    grid_velocities(g);
+    boundary::apply_walls(walls, g, g.velocity);
+  });
+  if (usf) {
+    g2p_gradient(Advect::none);
+    stress();
+    deposit(Deposit::force);
   }
-  transfer::p2g_force<D, S>(p, sim.blocks, g, set.transfer);
-  boundary::fold_ghost_forces(walls, g.geometry, g.force, g.external_force);
-  integrate_grid(g, gravity, set.damping, dt);
-  boundary::apply_walls(walls_new, g.geometry, g.velocity_new);
-  const GridWork work = grid_work(g, gravity, set.damping, dt);
-  sim.external_work += work.external;
-  sim.damping_loss += work.damping;
+  grid_solve([&] {
+    boundary::fold_ghost_forces(walls, g, g.force, g.external_force);
+    integrate_grid(g, gravity, set.damping, dt);
+    boundary::apply_walls(walls_new, g, g.velocity_new);
+    const GridWork work = grid_work(g, gravity, set.damping, dt);
+    sim.external_work += work.external;
+    sim.damping_loss += work.damping;
+  });
 
   switch (set.scheme) {
-    case transfer::Scheme::usf: transfer::g2p_velocity<D, S>(g, p, update, dt, Advect::position); break;
+    case transfer::Scheme::usf: g2p_velocity(Advect::position); break;
     case transfer::Scheme::usl:
-      transfer::g2p_velocity<D, S>(g, p, update, dt, Advect::position);
-      materials::update_stress(sim.materials, sim.groups, p, dt);
+      g2p_velocity(Advect::position);
+      stress();
       break;
     case transfer::Scheme::musl:
-      transfer::g2p_velocity<D, S>(g, p, update, dt, Advect::none);
-      std::fill(g.mass.begin(), g.mass.end(), Real(0));
-      std::fill(g.momentum.begin(), g.momentum.end(), Vec<D>{});
-      transfer::p2g_momentum<D, S>(p, sim.blocks, g, set.transfer);  // the fold needs the ghost mass again
-      boundary::fold_ghost_mass_momentum(walls_new, g.geometry, g.mass, g.momentum);
-      grid_velocities(g);
-      boundary::apply_walls(walls_new, g.geometry, g.velocity);
-      transfer::g2p_velocity_gradient<D, S>(g, p, set.transfer, dt, Advect::position);
-      materials::update_stress(sim.materials, sim.groups, p, dt);
+      g2p_velocity(Advect::none);
+      grid_solve([&] {
+        std::fill(g.mass.begin(), g.mass.end(), Real(0));
+        std::fill(g.momentum.begin(), g.momentum.end(), Vec<D>{});
+      });
+      deposit(Deposit::momentum);  // the fold needs the ghost mass again
+      grid_solve([&] {
+        boundary::fold_ghost_mass_momentum(walls_new, g, g.mass, g.momentum);
+        grid_velocities(g);
+        boundary::apply_walls(walls_new, g, g.velocity);
+      });
+      g2p_gradient(Advect::position);
+      stress();
       break;
   }
   sim.time += dt;
   sim.step += 1;
   sim.last_dt = dt;
-  check_particles(sim);
+  timed(Kernel::check, [&] { check_particles(sim); });
 }
 
 /// The stable time step (s) from the time-step control at the current state.
 template <int D>
-Real stable_time_step(const Simulation<D>& sim) {
+Real stable_time_step(Simulation<D>& sim) {
+  ScopedTimer timer(sim.timers, Kernel::time_step);
   const auto& c = sim.settings.time_step;
   if (c.mode == TimeStepMode::fixed) return c.value;
   const Real speed = materials::max_wave_speed(sim.materials, sim.groups, sim.particles);
