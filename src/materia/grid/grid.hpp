@@ -64,7 +64,9 @@ struct Grid {
     return c;
   }
 
-  /// Make exactly the blocks `keys` (ascending, unique) active and zero every field.
+  /// Make exactly the blocks `keys` (ascending, unique) active and zero the accumulated fields
+  /// (mass, momentum, forces). The velocities are sized but left as they are: the grid verbs
+  /// write them on every stored node before anything reads them.
   void set_active(const std::vector<std::int64_t>& keys) {
     for (std::int64_t k : active) slot_of[static_cast<std::size_t>(k)] = no_slot;
     active = keys;
@@ -72,7 +74,9 @@ struct Grid {
       slot_of[static_cast<std::size_t>(active[s])] = static_cast<std::int32_t>(s);
     const std::size_t n = active.size() * static_cast<std::size_t>(nodes_per_block);
     mass.assign(n, 0);
-    for (auto* f : {&momentum, &force, &external_force, &velocity, &velocity_new}) f->assign(n, Vec<D>{});
+    for (auto* f : {&momentum, &force, &external_force}) f->assign(n, Vec<D>{});
+    velocity.resize(n);
+    velocity_new.resize(n);
   }
   /// Every block active (small grids: tests, grid output).
   void activate_all() {

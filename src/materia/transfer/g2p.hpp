@@ -8,36 +8,81 @@
 
 namespace materia::transfer {
 
-/// Calls body(i, stencil, local grid, corner) for every particle i of every bin, bins in parallel,
-/// after copying the grid fields `fields` (pointers to members of Grid and LocalGrid) of the blocks
-/// the bin reaches into the thread's local grid: each call may write particle i only. A CPDI domain
-/// too large for its stencil is reported after the loop (the first such particle).
-template <int D, class S, class Body>
-void for_each_particle_stencil(const grid::Grid<D>& g, const grid::ParticleBlocks<D>& blocks,
-                               const particles::ParticleSet<D>& p, bool old_velocity, Body&& body) {
+/// Sums over a particle's stencil of the node records r_i (L lanes: the grid velocities a pass
+/// reads): s0 = sum w r, moment[a] = sum w o_a r (o the node's offset from the stencil base, so
+/// sum w r (x_i - x_p)^T = s0 d0^T + h moment^T), gradient[b] = sum dw_b r.
+template <int D, int L>
+struct StencilSums {
+  Lanes<L> s0{};
+  Lanes<L> moment[D]{};
+  Lanes<L> gradient[D]{};
+};
+
+/// For every bin in parallel: copy the grid velocities the bin reaches into the thread's local grid
+/// (lanes 0..D-1 velocity_new, with `old_velocity` lanes D..2D-1 velocity), then for each of its
+/// particles form the StencilSums and call body(i, sums, d0) (d0 = x_base - x_p): each call may write
+/// particle i only. A CPDI domain too large for its stencil is reported after the loop.
+template <int D, class S, int L, bool Moments, bool Gradients, class Body>
+void for_each_particle_sums(const grid::Grid<D>& g, const grid::ParticleBlocks<D>& blocks,
+                            const particles::ParticleSet<D>& p, bool old_velocity, Body&& body) {
+  using V = Lanes<L>;
+  constexpr auto& offsets = StencilOffsets<D, S::width>::local;
   const std::size_t failed = grid::for_each_bin(blocks, [&](std::size_t q) {
-    static thread_local LocalGrid<D> lg;
-    ensure_size(lg.velocity_new, LocalGrid<D>::size);
-    if (old_velocity) ensure_size(lg.velocity, LocalGrid<D>::size);
+    static thread_local std::vector<V> lg;
+    ensure_size(lg, LocalGrid<D>::size);
     const auto& bin = blocks.bins[q];
     for_each_reached_node<D>(bin, [&](int kk, std::ptrdiff_t s) {
-      const auto k = static_cast<std::size_t>(kk);
-      lg.velocity_new[k] = g.velocity_new[static_cast<std::size_t>(s)];
-      if (old_velocity) lg.velocity[k] = g.velocity[static_cast<std::size_t>(s)];
+      V& r = lg[static_cast<std::size_t>(kk)];
+      const auto gs = static_cast<std::size_t>(s);
+      for (int b = 0; b < D; ++b) r[b] = g.velocity_new[gs][b];
+      if (old_velocity)
+        for (int b = 0; b < D; ++b) r[D + b] = g.velocity[gs][b];
     });
     const auto corner = LocalGrid<D>::corner(bin.coord);
     std::size_t bad = no_failure;
     for (std::size_t j = bin.begin; j < bin.end; ++j) {
       const std::size_t i = blocks.order[j];
       shape::Weights<D, S> wt;
-      if (particle_weights<D, S>(p, i, g.geometry, wt))
-        body(i, wt, lg, LocalGrid<D>::index(wt.base, corner));
-      else
+      if (!particle_weights<D, S>(p, i, g.geometry, wt)) {
         bad = std::min(bad, i);
+        continue;
+      }
+      const V* const at = lg.data() + LocalGrid<D>::index(wt.base, corner);
+      StencilSums<D, L> sums;
+      shape::for_each_weight<D, S, Gradients>(wt, [&](int n, Real w, const Vec<D>& gw, const std::array<int, D>& o) {
+        const V r = at[offsets[static_cast<std::size_t>(n)]];
+        sums.s0 += w * r;
+        if constexpr (Moments)
+          for (int a = 0; a < D; ++a) {
+            const int oa = o[static_cast<std::size_t>(a)];
+            if (oa != 0) sums.moment[a] += (w * static_cast<Real>(oa)) * r;
+          }
+        if constexpr (Gradients)
+          for (int b = 0; b < D; ++b) sums.gradient[b] += gw[b] * r;
+      });
+      body(i, sums, g.geometry.node_position(wt.base) - p.position[i]);
     }
     return bad;
   });
   if (failed != no_failure) throw_domain_too_large(p, failed);
+}
+
+/// sum_i w_ip r_i (x_i - x_p)^T for the lanes `first`..first+D-1 of the records.
+template <int D, int L>
+inline Mat<D> first_moment(const StencilSums<D, L>& s, const Vec<D>& d0, Real h, int first) {
+  Mat<D> b;
+  for (int r = 0; r < D; ++r)
+    for (int a = 0; a < D; ++a) b(r, a) = s.s0[first + r] * d0[a] + h * s.moment[a][first + r];
+  return b;
+}
+
+/// sum_i r_i grad w_ip^T for the lanes `first`..first+D-1.
+template <int D, int L>
+inline Mat<D> gradient_sum(const StencilSums<D, L>& s, int first) {
+  Mat<D> m;
+  for (int r = 0; r < D; ++r)
+    for (int b = 0; b < D; ++b) m(r, b) = s.gradient[b][first + r];
+  return m;
 }
 
 /// Settings of the velocity update.
@@ -59,31 +104,24 @@ void g2p_velocity_kernel(const grid::Grid<D>& g, const grid::ParticleBlocks<D>& 
                          Real flip_ratio, Real dt, Advect advect) {
   constexpr bool mls = uses_mls_gradient<S, T>;
   constexpr bool moment = is_affine(T) && HasConstantInertia<S>;  // C_p from sum w v (x_i - x_p)^T
-  constexpr auto& offsets = StencilOffsets<D, S::width>::local;
+  constexpr bool flip = T == Transfer::flip;
+  constexpr int L = lane_count(flip ? 2 * D : D);
   const Real h = g.geometry.cell_size;
-  auto body = [&](std::size_t i, const shape::Weights<D, S>& wt, const LocalGrid<D>& lg, int lb) {
-    Vec<D> v_pic, dv;
-    Mat<D> b, grad_v;
-    [[maybe_unused]] Vec<D> d0;
-    if constexpr (moment) d0 = g.geometry.node_position(wt.base) - p.position[i];
-    const Vec<D>* const vn_at = lg.velocity_new.data() + lb;
-    [[maybe_unused]] const Vec<D>* const v_at = lg.velocity.data() + lb;
-    shape::for_each_weight<D, S, !mls>(wt, [&](int n, Real w, const Vec<D>& gw, const std::array<int, D>& o) {
-      const auto k = static_cast<std::size_t>(offsets[static_cast<std::size_t>(n)]);
-      const Vec<D>& vn = vn_at[k];
-      v_pic += w * vn;
-      if constexpr (T == Transfer::flip) dv += w * (vn - v_at[k]);
-      if constexpr (!mls) grad_v += outer(vn, gw);
-      if constexpr (moment) b += outer(w * vn, node_offset<D>(d0, o, h));
-    });
-    if constexpr (T == Transfer::flip) {
+  auto body = [&](std::size_t i, const StencilSums<D, L>& s, const Vec<D>& d0) {
+    Vec<D> v_pic;
+    for (int r = 0; r < D; ++r) v_pic[r] = s.s0[r];
+    if constexpr (flip) {
+      Vec<D> dv;
+      for (int r = 0; r < D; ++r) dv[r] = s.s0[r] - s.s0[D + r];
       p.velocity[i] = flip_ratio * (p.velocity[i] + dv) + (1 - flip_ratio) * v_pic;
     } else {
       p.velocity[i] = v_pic;
     }
+    [[maybe_unused]] Mat<D> grad_v;
+    if constexpr (!mls) grad_v = gradient_sum<D, L>(s, 0);
     if constexpr (is_affine(T)) {
-      if constexpr (HasConstantInertia<S>)
-        p.affine[i] = (Real(1) / (S::inertia * h * h)) * b;
+      if constexpr (moment)
+        p.affine[i] = (Real(1) / (S::inertia * h * h)) * first_moment<D, L>(s, d0, h, 0);
       else
         p.affine[i] = grad_v;
     }
@@ -95,7 +133,7 @@ void g2p_velocity_kernel(const grid::Grid<D>& g, const grid::ParticleBlocks<D>& 
         p.velocity_gradient[i] = grad_v;
     }
   };
-  for_each_particle_stencil<D, S>(g, blocks, p, T == Transfer::flip, body);
+  for_each_particle_sums<D, S, L, moment, !mls>(g, blocks, p, flip, body);
 }
 
 template <int D, class S>
@@ -112,27 +150,17 @@ template <int D, class S, Transfer T>
 void g2p_velocity_gradient_kernel(const grid::Grid<D>& g, const grid::ParticleBlocks<D>& blocks,
                                   particles::ParticleSet<D>& p, Real dt, Advect advect) {
   constexpr bool mls = uses_mls_gradient<S, T>;
-  constexpr auto& offsets = StencilOffsets<D, S::width>::local;
+  constexpr int L = lane_count(2 * D);  // lanes 0..D-1 velocity_new, D..2D-1 velocity
   const Real h = g.geometry.cell_size;
-  auto body = [&](std::size_t i, const shape::Weights<D, S>& wt, const LocalGrid<D>& lg, int lb) {
-    Mat<D> grad_v;
-    Vec<D> v_new;
-    [[maybe_unused]] Vec<D> d0;
-    if constexpr (mls) d0 = g.geometry.node_position(wt.base) - p.position[i];
-    const Vec<D>* const vn_at = lg.velocity_new.data() + lb;
-    const Vec<D>* const v_at = lg.velocity.data() + lb;
-    shape::for_each_weight<D, S, !mls>(wt, [&](int n, Real w, const Vec<D>& gw, const std::array<int, D>& o) {
-      const auto k = static_cast<std::size_t>(offsets[static_cast<std::size_t>(n)]);
-      if constexpr (mls)
-        grad_v += outer(v_at[k], (w / (S::inertia * h * h)) * node_offset<D>(d0, o, h));
-      else
-        grad_v += outer(v_at[k], gw);
-      v_new += w * vn_at[k];
-    });
-    p.velocity_gradient[i] = grad_v;
-    if (advect == Advect::position) p.position[i] += dt * v_new;
+  auto body = [&](std::size_t i, const StencilSums<D, L>& s, const Vec<D>& d0) {
+    if constexpr (mls)
+      p.velocity_gradient[i] = (Real(1) / (S::inertia * h * h)) * first_moment<D, L>(s, d0, h, D);
+    else
+      p.velocity_gradient[i] = gradient_sum<D, L>(s, D);
+    if (advect == Advect::position)
+      for (int r = 0; r < D; ++r) p.position[i][r] += dt * s.s0[r];
   };
-  for_each_particle_stencil<D, S>(g, blocks, p, true, body);
+  for_each_particle_sums<D, S, L, mls, !mls>(g, blocks, p, true, body);
 }
 
 template <int D, class S>

@@ -9,15 +9,29 @@
 
 namespace materia::transfer {
 
+/// A node record of L lanes: the fields a pass moves between particles and one node, packed so that
+/// one node's update is one vector operation (GCC/Clang vector extension; the compiler maps it to
+/// AVX-512, AVX2 or SSE as the target allows).
+template <int L>
+struct LanesOf {
+  typedef Real type __attribute__((vector_size(L * sizeof(Real))));
+};
+template <int L>
+using Lanes = typename LanesOf<L>::type;
+
+/// Smallest power of two >= n (lane counts).
+constexpr int lane_count(int n) {
+  int l = 1;
+  while (l < n) l *= 2;
+  return l;
+}
+
 template <int D>
 struct LocalGrid {
   static constexpr int n = 2 * grid::Grid<D>::block_nodes;  ///< nodes per direction
   static constexpr int size = grid::ipow_int(n, D);
   /// Stride of direction a (row-major, last direction fastest).
   static constexpr int stride(int a) { return grid::ipow_int(n, D - 1 - a); }
-
-  std::vector<Real> mass;
-  std::vector<Vec<D>> momentum, force, external_force, velocity, velocity_new;
 
   /// Grid index of local node 0 of the bin with block coordinates c.
   static std::array<int, D> corner(const std::array<int, D>& c) {

@@ -62,12 +62,6 @@ inline Vec<D> node_offset(const Vec<D>& d0, const std::array<int, D>& o, Real h)
   return dx;
 }
 
-/// Size the thread's local-grid fields that a pass uses.
-template <class T>
-inline void ensure_size(std::vector<T>& v, int n) {
-  if (v.size() != static_cast<std::size_t>(n)) v.assign(static_cast<std::size_t>(n), T{});
-}
-
 /// The failure of a particle whose CPDI domain outgrew the stencil.
 template <int D>
 [[noreturn]] inline void throw_domain_too_large(const particles::ParticleSet<D>& p, std::size_t i) {
@@ -79,33 +73,47 @@ template <int D>
 /// No particle failed a parallel pass.
 inline constexpr std::size_t no_failure = static_cast<std::size_t>(-1);
 
+/// Size (and zero) a thread's local grid.
+template <class T>
+inline void ensure_size(std::vector<T>& v, int n) {
+  if (v.size() != static_cast<std::size_t>(n)) v.assign(static_cast<std::size_t>(n), T{});
+}
+
 /// What a P2G pass deposits: mass and momentum, internal and body forces, or both.
 enum class Deposit { momentum = 1, force = 2, all = 3 };
+
+/// Lanes of a P2G node record: mass, momentum, internal force, external (body) force.
+template <int D, bool Body>
+struct DepositLanes {
+  static constexpr int mass = 0, momentum = 1, force = 1 + D, external = 1 + 2 * D;
+  static constexpr int count = lane_count(1 + 2 * D + (Body ? D : 0));
+};
 
 /// m_i = sum_p w_ip m_p;  (m v)_i = sum_p w_ip m_p (v_p + C_p (x_i - x_p))  (Jiang et al. 2015, eq. 11;
 /// no affine term for PIC/FLIP);
 /// f_i = -sum_p V_p sigma_p grad w_ip + sum_p w_ip m_p b_p (internal force from the Cauchy stress in
 /// the current volume V_p = J V0; body forces b_p per unit mass; gravity is added on the grid), with
 /// grad w_ip replaced by w_ip D_p^-1 (x_i - x_p) for MLS (Hu et al. 2018, eq. 17).
-/// Each bin accumulates into its thread's local grid in particle order, then adds it to the grid;
-/// bins run colour by colour (grid/particle_blocks.hpp), so every node sum has a fixed order.
+///
+/// Per particle the node record is u_i = u_0 + sum_a T_a[o_a] (the affine terms are linear in the
+/// node offset o), and record_i += w_ip u_i (+ sum_b dw_b G_b for gradient forces): a few vector
+/// operations per node. Each bin accumulates into its thread's local grid in particle order, then
+/// adds it to the grid; bins run colour by colour (grid/particle_blocks.hpp), so every node sum has
+/// a fixed order.
 template <int D, class S, Transfer T, Deposit What, bool Body>
 void p2g_kernel(const particles::ParticleSet<D>& p, const grid::ParticleBlocks<D>& blocks, grid::Grid<D>& g) {
   constexpr bool momentum = (static_cast<int>(What) & 1) != 0, force = (static_cast<int>(What) & 2) != 0;
   constexpr bool mls = uses_mls_gradient<S, T>;
   constexpr bool grad = force && !mls;
+  constexpr bool affine = (momentum && is_affine(T)) || (force && mls);  // records depend on the offset
+  using Ln = DepositLanes<D, Body>;
+  using V = Lanes<Ln::count>;
   constexpr int W = S::width;
   constexpr auto& offsets = StencilOffsets<D, W>::local;
   const Real h = g.geometry.cell_size;
   const std::size_t failed = grid::for_each_bin_by_colour(blocks, [&](std::size_t q) {
-    static thread_local LocalGrid<D> lg;
-    if constexpr (momentum) ensure_size(lg.mass, LocalGrid<D>::size), ensure_size(lg.momentum, LocalGrid<D>::size);
-    if constexpr (force) ensure_size(lg.force, LocalGrid<D>::size);
-    if constexpr (force && Body) ensure_size(lg.external_force, LocalGrid<D>::size);
-    Real* mass = lg.mass.data();
-    Vec<D>* mom = lg.momentum.data();
-    Vec<D>* frc = lg.force.data();
-    Vec<D>* ext = lg.external_force.data();
+    static thread_local std::vector<V> acc;
+    ensure_size(acc, LocalGrid<D>::size);
     const auto& bin = blocks.bins[q];
     const auto corner = LocalGrid<D>::corner(bin.coord);
     std::size_t bad = no_failure;
@@ -116,55 +124,71 @@ void p2g_kernel(const particles::ParticleSet<D>& p, const grid::ParticleBlocks<D
         bad = std::min(bad, i);
         continue;
       }
-      Real* const m_at = mass + LocalGrid<D>::index(wt.base, corner);
-      Vec<D>* const mom_at = mom + LocalGrid<D>::index(wt.base, corner);
-      Vec<D>* const f_at = frc + LocalGrid<D>::index(wt.base, corner);
-      Vec<D>* const e_at = ext + LocalGrid<D>::index(wt.base, corner);
+      V* const at = acc.data() + LocalGrid<D>::index(wt.base, corner);
       const Vec<D> d0 = g.geometry.node_position(wt.base) - p.position[i];
       const Real m = p.mass[i];
-      [[maybe_unused]] const Vec<D> mv = m * p.velocity[i];
-      [[maybe_unused]] shape::AffineTable<D, W> affine, mls_force;
-      if constexpr (momentum && is_affine(T)) affine = shape::AffineTable<D, W>(m * p.affine[i], d0, h);
-      [[maybe_unused]] Mat<D> vs;
-      if constexpr (force) vs = p.volume(i) * p.stress[i];
-      if constexpr (force && mls) mls_force = shape::AffineTable<D, W>((Real(-1) / (S::inertia * h * h)) * vs, d0, h);
-      [[maybe_unused]] Vec<D> fb;
-      if constexpr (force && Body) fb = m * p.body_force[i];
+      // u_0 and the tables T_a[o] (lanes of momentum: m C; of force: MLS -V sigma / (D_p h^2)).
+      V u0{};
+      [[maybe_unused]] V table[D][W]{};
+      [[maybe_unused]] V gradient_force[D]{};
+      Mat<D> mc, bm;
+      if constexpr (momentum) {
+        u0[Ln::mass] = m;
+        for (int r = 0; r < D; ++r) u0[Ln::momentum + r] = m * p.velocity[i][r];
+        if constexpr (is_affine(T)) mc = m * p.affine[i];
+      }
+      if constexpr (force) {
+        const Mat<D> vs = p.volume(i) * p.stress[i];
+        if constexpr (mls) {
+          bm = (Real(-1) / (S::inertia * h * h)) * vs;
+        } else {
+          for (int b = 0; b < D; ++b)
+            for (int r = 0; r < D; ++r) gradient_force[b][Ln::force + r] = -vs(r, b);
+        }
+        if constexpr (Body)
+          for (int r = 0; r < D; ++r) u0[Ln::external + r] = m * p.body_force[i][r];
+      }
+      if constexpr (affine) {
+        for (int r = 0; r < D; ++r) {
+          Real um = 0, uf = 0;
+          for (int a = 0; a < D; ++a) {
+            um += mc(r, a) * d0[a];
+            uf += bm(r, a) * d0[a];
+          }
+          if constexpr (momentum && is_affine(T)) u0[Ln::momentum + r] += um;
+          if constexpr (force && mls) u0[Ln::force + r] = uf;
+        }
+        for (int a = 0; a < D; ++a)
+          for (int o = 1; o < W; ++o)
+            for (int r = 0; r < D; ++r) {
+              if constexpr (momentum && is_affine(T)) table[a][o][Ln::momentum + r] = h * o * mc(r, a);
+              if constexpr (force && mls) table[a][o][Ln::force + r] = h * o * bm(r, a);
+            }
+      }
       shape::for_each_weight<D, S, grad>(wt, [&](int n, Real w, const Vec<D>& gw, const std::array<int, D>& o) {
-        const auto k = static_cast<std::size_t>(offsets[static_cast<std::size_t>(n)]);
-        if constexpr (momentum) {
-          m_at[k] += w * m;
-          if constexpr (is_affine(T))
-            mom_at[k] += w * (mv + affine.at(o));
-          else
-            mom_at[k] += w * mv;
-        }
-        if constexpr (force) {
-          if constexpr (mls)
-            f_at[k] += w * mls_force.at(o);
-          else
-            f_at[k] -= vs * gw;
-          if constexpr (Body) e_at[k] += w * fb;
-        }
+        V u = u0;
+        if constexpr (affine)
+          for (int a = 0; a < D; ++a)
+            if (o[static_cast<std::size_t>(a)] != 0) u += table[a][o[static_cast<std::size_t>(a)]];
+        V c = w * u;
+        if constexpr (grad)
+          for (int b = 0; b < D; ++b) c += gw[b] * gradient_force[b];
+        at[offsets[static_cast<std::size_t>(n)]] += c;
       });
     }
     for_each_reached_node<D>(bin, [&](int kk, std::ptrdiff_t s) {
-      const auto k = static_cast<std::size_t>(kk);
+      V& r = acc[static_cast<std::size_t>(kk)];
       const auto gs = static_cast<std::size_t>(s);
       if constexpr (momentum) {
-        g.mass[gs] += lg.mass[k];
-        g.momentum[gs] += lg.momentum[k];
-        lg.mass[k] = 0;
-        lg.momentum[k] = Vec<D>{};
+        g.mass[gs] += r[Ln::mass];
+        for (int b = 0; b < D; ++b) g.momentum[gs][b] += r[Ln::momentum + b];
       }
       if constexpr (force) {
-        g.force[gs] += lg.force[k];
-        lg.force[k] = Vec<D>{};
-        if constexpr (Body) {
-          g.external_force[gs] += lg.external_force[k];
-          lg.external_force[k] = Vec<D>{};
-        }
+        for (int b = 0; b < D; ++b) g.force[gs][b] += r[Ln::force + b];
+        if constexpr (Body)
+          for (int b = 0; b < D; ++b) g.external_force[gs][b] += r[Ln::external + b];
       }
+      r = V{};
     });
     return bad;
   });
