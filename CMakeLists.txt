@@ -40,7 +40,9 @@ endif()
 string(STRIP "${MATERIA_COMPILER_FLAGS}" MATERIA_COMPILER_FLAGS)
 configure_file(src/materia/build_info.hpp.in ${CMAKE_BINARY_DIR}/generated/materia/build_info.hpp @ONLY)
 
-add_library(materia_lib STATIC
+# The library in double precision (materia_lib) and in single precision (materia_lib_f32, with
+# MATERIA_SINGLE): see src/materia/core/types.hpp. Tests link the double one.
+set(MATERIA_SOURCES
   src/materia/scene/expression.cpp
   src/materia/scene/geometry.cpp
   src/materia/scene/suggest.cpp
@@ -57,17 +59,23 @@ add_library(materia_lib STATIC
   src/materia/app/run_1d.cpp
   src/materia/app/run_2d.cpp
   src/materia/app/run_3d.cpp
+  src/materia/app/cli.cpp
 )
-target_include_directories(materia_lib PUBLIC src ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(materia_lib PUBLIC OpenMP::OpenMP_CXX PkgConfig::TOMLPP PkgConfig::MUPARSER CLI11::CLI11)
-target_compile_options(materia_lib PRIVATE ${MATERIA_WARNINGS})
-if(MATERIA_SANITIZE)
-  target_compile_options(materia_lib PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer)
-  target_link_options(materia_lib PUBLIC -fsanitize=address,undefined)
-endif()
+foreach(lib materia_lib materia_lib_f32)
+  add_library(${lib} STATIC ${MATERIA_SOURCES})
+  target_include_directories(${lib} PUBLIC src ${CMAKE_BINARY_DIR}/generated)
+  target_link_libraries(${lib} PUBLIC OpenMP::OpenMP_CXX PkgConfig::TOMLPP PkgConfig::MUPARSER CLI11::CLI11)
+  target_compile_options(${lib} PRIVATE ${MATERIA_WARNINGS})
+  if(MATERIA_SANITIZE)
+    target_compile_options(${lib} PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer)
+    target_link_options(${lib} PUBLIC -fsanitize=address,undefined)
+  endif()
+endforeach()
+target_compile_definitions(materia_lib_f32 PRIVATE MATERIA_SINGLE)
+
 
 add_executable(materia src/materia/app/main.cpp)
-target_link_libraries(materia PRIVATE materia_lib)
+target_link_libraries(materia PRIVATE materia_lib materia_lib_f32)
 target_compile_options(materia PRIVATE ${MATERIA_WARNINGS})
 install(TARGETS materia RUNTIME DESTINATION bin)
 

@@ -1,4 +1,5 @@
-"""`materia bench --json` prints one complete result line per case with the documented fields.
+"""`materia bench --json` prints one complete result line per case with the documented fields, in
+double and in single precision.
 
 Usage: bench_test.py MATERIA. Runs the dam-break deck for a few steps (the 3D decks are too long
 for the test suite) and checks the fields, their types and the physics checks: particle count,
@@ -26,6 +27,13 @@ assert d["particle_steps_per_second"] > 0 and d["bytes_per_particle"] > 0, d
 assert len(d["mean_velocity"]) == 3 and d["mean_velocity"][1] < 0, d["mean_velocity"]
 bad = subprocess.run([materia, "bench", "--case", "no_such_case"], capture_output=True, text=True)
 assert bad.returncode == 2 and "no_such_case" in bad.stderr, (bad.returncode, bad.stderr)
-bad = subprocess.run([materia, "bench", "--precision", "single"], capture_output=True, text=True)
+bad = subprocess.run([materia, "bench", "--precision", "half"], capture_output=True, text=True)
 assert bad.returncode == 2, bad.returncode
-print("PASS bench: one JSON line with the documented fields; bad case and precision exit 2")
+# The single-precision build runs the same deck to the same mean velocity (to single precision).
+r = subprocess.run([materia, "bench", "--case", "dambreak2d", "--steps", "5", "--threads", "1", "--json",
+                    "--precision", "single"], capture_output=True, text=True)
+assert r.returncode == 0, r.stderr
+s = json.loads(r.stdout.splitlines()[0])
+assert s["precision"] == "single" and s["particles"] == 6400, s
+assert abs(s["mean_velocity"][1] - d["mean_velocity"][1]) <= 1e-5 * abs(d["mean_velocity"][1]) + 1e-7, (s, d)
+print("PASS bench: one JSON line with the documented fields; single precision matches; bad case and precision exit 2")

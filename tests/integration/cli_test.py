@@ -282,6 +282,32 @@ def case_threads_energy(tmp):
         check(x.read() == y.read(), "energy.csv differs between --threads 1 and --threads 2")
 
 
+def case_threads_single(tmp):
+    # The single-precision build keeps the thread-count independence.
+    text = scene_3d().replace('scheme = "musl"', 'scheme = "musl"\nprecision = "single"')
+    out = compare_threads(tmp, text, "single", 20)
+    check(read_json(os.path.join(out[0], "run.json"))["precision"] == "single", "run.json does not say single")
+
+
+def case_sparse_domain(tmp):
+    # A small block in a domain of 1000^3 cells: the sparse grid stores only the blocks near the
+    # particles, so the run starts at once and its memory follows the particles.
+    text = scene_3d().replace("size = [1.0, 1.0, 1.0]", "size = [10.0, 10.0, 10.0]").replace(
+        "cell_size = 0.1", "cell_size = 0.01")
+    text = text.replace("max = [0.4, 0.4, 0.5]", "max = [0.1, 0.1, 0.1]").replace(
+        "center = [0.7, 0.6, 0.4], radius = 0.15", "center = [5.0, 5.0, 5.0], radius = 0.05")
+    scene = write(os.path.join(tmp, "scene.toml"), text)
+    out = os.path.join(tmp, "out")
+    start = time.time()
+    code, _, err = run(["run", scene, "--output", out, "--quiet", "--steps", "10"], timeout=120)
+    check(code == 0, "a block in a 1000^3-cell domain: exit %d: %s" % (code, err.strip()))
+    check(time.time() - start < 60, "10 steps in a 1000^3-cell domain took %.1f s" % (time.time() - start))
+    code, text_out, err = run(["check", scene], timeout=30)
+    check(code == 0, "check: exit %d: %s" % (code, err))
+    gib = re.search(r"memory estimate:\s+([0-9.]+) MiB", text_out)
+    check(gib is not None and float(gib.group(1)) < 200, "the estimate is not sparse: %r" % text_out)
+
+
 def case_particle_leaves_grid(tmp):
     # The block moves up at 20 m/s through an open top face: the run must stop, naming the particle.
     text = scene_2d(boundary='y_max = "open"', velocity='"0.0", "20.0"', every=0.004).replace(

@@ -1,6 +1,7 @@
 // `materia bench`: the benchmark decks (shared calibration deck, dam break, size sweep), each
 // built as a scene, stepped without output, and reported in particle-steps per second.
 #include "materia/app/bench.hpp"
+#include "materia/core/types.hpp"
 
 #include <omp.h>
 #include <unistd.h>
@@ -17,7 +18,7 @@
 #include "materia/scene/scene.hpp"
 #include "materia/scene/suggest.hpp"
 
-namespace materia::app {
+namespace materia::inline MATERIA_NS::app {
 
 namespace {
 
@@ -127,9 +128,8 @@ int bench(const BenchOptions& o) {
   for (const auto& c : cases()) names.push_back(c.name);
   if (!o.case_name.empty() && std::find(names.begin(), names.end(), o.case_name) == names.end())
     throw InputError("materia bench: unknown case '" + o.case_name + "'" + scene::suggestion(o.case_name, names));
-  if (o.precision != "double")
-    throw InputError("materia bench: --precision " + o.precision +
-                     ": only double precision is built so far (single precision is planned)");
+  if (o.precision != precision_name)
+    throw InputError("materia bench: --precision " + o.precision + " reached the " + precision_name + " build");
   if (o.steps < 1) throw InputError("materia bench: --steps must be at least 1");
   if (o.threads > 0) omp_set_num_threads(o.threads);
   for (const auto& c : cases()) {
@@ -145,20 +145,20 @@ int bench(const BenchOptions& o) {
       if (o.json) {
         std::printf(
             "{\"case\": \"%s\", \"dim\": %d, \"shape\": \"%s\", \"transfer\": \"%s\", \"scheme\": \"%s\", "
-            "\"precision\": \"double\", \"threads\": %d, \"particles\": %zu, \"steps\": %ld, \"seconds\": %.4f, "
+            "\"precision\": \"%s\", \"threads\": %d, \"particles\": %zu, \"steps\": %ld, \"seconds\": %.4f, "
             "\"particle_steps_per_second\": %.4e, \"bytes_per_particle\": %.1f, "
             "\"mean_velocity\": [%.6f, %.6f, %.6f], \"velocity_rms\": %.8f, \"kernel_seconds\": {%s}}\n",
             d.label.c_str(), s.dimension, scene::shape_name(s.shape), scene::transfer_name(s.settings.transfer),
-            scene::scheme_name(s.settings.scheme), omp_get_max_threads(), r.particles, r.steps, r.seconds, rate,
-            r.bytes_per_particle, r.mean_velocity[0], r.mean_velocity[1], r.mean_velocity[2], r.velocity_rms,
-            kernels.c_str());
+            scene::scheme_name(s.settings.scheme), precision_name, omp_get_max_threads(), r.particles, r.steps,
+            r.seconds, rate, r.bytes_per_particle, r.mean_velocity[0], r.mean_velocity[1], r.mean_velocity[2],
+            r.velocity_rms, kernels.c_str());
       } else {
         std::printf(
-            "%-22s %dD %-8s %-4s %-4s double %2d threads %9zu particles %5ld steps  %8.3f s  %.3e "
+            "%-22s %dD %-8s %-4s %-4s %s %2d threads %9zu particles %5ld steps  %8.3f s  %.3e "
             "particle-steps/s  %6.0f B/particle\n",
             d.label.c_str(), s.dimension, scene::shape_name(s.shape), scene::transfer_name(s.settings.transfer),
-            scene::scheme_name(s.settings.scheme), omp_get_max_threads(), r.particles, r.steps, r.seconds, rate,
-            r.bytes_per_particle);
+            scene::scheme_name(s.settings.scheme), precision_name, omp_get_max_threads(), r.particles, r.steps,
+            r.seconds, rate, r.bytes_per_particle);
         if (o.profile)
           for (std::size_t k = 0; k < kernel_names.size(); ++k)
             std::printf("    %-10s %8.3f s  %5.1f %%  %7.1f ns/particle-step\n", kernel_names[k], r.timers.seconds[k],
@@ -171,4 +171,4 @@ int bench(const BenchOptions& o) {
   return 0;
 }
 
-}  // namespace materia::app
+}  // namespace materia::inline MATERIA_NS::app

@@ -1,8 +1,9 @@
 // `materia bench`: throughput of the engine on fixed decks, in particle-steps per second.
 #pragma once
 #include <string>
+#include "materia/core/types.hpp"
 
-namespace materia::app {
+namespace materia::inline MATERIA_NS::app {
 
 struct BenchOptions {
   std::string case_name;  ///< empty: every case
@@ -16,14 +17,14 @@ struct BenchOptions {
 /// Runs the benchmark cases; returns the exit code.
 int bench(const BenchOptions& o);
 
-}  // namespace materia::app
+}  // namespace materia::inline MATERIA_NS::app
 
-namespace materia::scene {
+namespace materia::inline MATERIA_NS::scene {
 struct Scene;
 }
 
-namespace materia::app {
+namespace materia::inline MATERIA_NS::app {
 struct BenchResult;
 BenchResult bench_scene_2d(const scene::Scene& s, long steps);
 BenchResult bench_scene_3d(const scene::Scene& s, long steps);
-}  // namespace materia::app
+}  // namespace materia::inline MATERIA_NS::app

@@ -1,6 +1,7 @@
 // The timed stepping loop of `materia bench` for one dimension: no output, one JSON result.
 #pragma once
 #include <sys/resource.h>
+#include "materia/core/types.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -8,7 +9,7 @@
 
 #include "materia/app/runner.hpp"
 
-namespace materia::app {
+namespace materia::inline MATERIA_NS::app {
 
 /// What one benchmark run measured.
 struct BenchResult {
@@ -58,4 +59,4 @@ BenchResult bench_dimension(const scene::Scene& sc, long steps) {
   return with_shape(sc.shape, [&]<class S>() { return bench_loop<D, S>(sc, steps); });
 }
 
-}  // namespace materia::app
+}  // namespace materia::inline MATERIA_NS::app

@@ -1,5 +1,6 @@
 // Signals, clocks and build facts.
 #include "materia/app/console.hpp"
+#include "materia/core/types.hpp"
 
 #include <chrono>
 #include <csignal>
@@ -7,12 +8,12 @@
 
 #include "materia/build_info.hpp"
 
-namespace materia::app {
+namespace materia::inline MATERIA_NS::app {
 
 std::atomic<int> stop_signal{0};
 
 namespace {
-extern "C" void on_signal(int sig) {
+void on_signal(int sig) {  // C++ linkage: one handler per precision build
   stop_signal.store(sig);
 }
 }  // namespace
@@ -52,4 +53,4 @@ std::string compiler_flags() {
   return MATERIA_COMPILER_FLAGS;
 }
 
-}  // namespace materia::app
+}  // namespace materia::inline MATERIA_NS::app

@@ -2,8 +2,9 @@
 #pragma once
 #include <atomic>
 #include <string>
+#include "materia/core/types.hpp"
 
-namespace materia::app {
+namespace materia::inline MATERIA_NS::app {
 
 /// Set by SIGINT / SIGTERM: the run stops at the end of the current step.
 extern std::atomic<int> stop_signal;
@@ -21,4 +22,4 @@ std::string git_commit();
 std::string build_type();
 std::string compiler_flags();
 
-}  // namespace materia::app
+}  // namespace materia::inline MATERIA_NS::app

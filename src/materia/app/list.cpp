@@ -1,5 +1,6 @@
 // The catalogue printed by `materia list`. Keep it in agreement with docs/scene.md.
 #include "materia/app/list.hpp"
+#include "materia/core/types.hpp"
 
 #include <cstdio>
 
@@ -7,7 +8,7 @@
 #include "materia/scene/scene.hpp"
 #include "materia/scene/suggest.hpp"
 
-namespace materia::app {
+namespace materia::inline MATERIA_NS::app {
 
 const std::vector<std::string>& list_topics() {
   static const std::vector<std::string> t = {"materials",  "shapes",     "transfers", "schemes",
@@ -78,4 +79,4 @@ int list(const std::string& topic) {
   return 0;
 }
 
-}  // namespace materia::app
+}  // namespace materia::inline MATERIA_NS::app

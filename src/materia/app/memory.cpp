@@ -1,5 +1,6 @@
 // Memory estimate from the scene.
 #include "materia/app/memory.hpp"
+#include "materia/core/types.hpp"
 
 #include <unistd.h>
 
@@ -11,7 +12,7 @@
 #include "materia/particles/particle_set.hpp"
 #include "materia/scene/scene.hpp"
 
-namespace materia::app {
+namespace materia::inline MATERIA_NS::app {
 
 MemoryEstimate estimate_memory(const scene::Scene& s) {
   const int D = s.dimension;
@@ -78,4 +79,4 @@ void check_memory(const scene::Scene& s) {
   }
 }
 
-}  // namespace materia::app
+}  // namespace materia::inline MATERIA_NS::app

@@ -1,12 +1,13 @@
 // Memory estimate of a scene before anything is allocated ("grid too large for memory" is bad input).
 #pragma once
 #include <cstddef>
+#include "materia/core/types.hpp"
 
-namespace materia::scene {
+namespace materia::inline MATERIA_NS::scene {
 struct Scene;
 }
 
-namespace materia::app {
+namespace materia::inline MATERIA_NS::app {
 
 struct MemoryEstimate {
   double grid = 0;       ///< bytes of node fields (ghost layers included)
@@ -19,4 +20,4 @@ MemoryEstimate estimate_memory(const scene::Scene& s);
 /// Throws InputError when the estimate exceeds 80% of the machine's physical memory.
 void check_memory(const scene::Scene& s);
 
-}  // namespace materia::app
+}  // namespace materia::inline MATERIA_NS::app

@@ -2,8 +2,9 @@
 #pragma once
 #include <string>
 #include <vector>
+#include "materia/core/types.hpp"
 
-namespace materia::app {
+namespace materia::inline MATERIA_NS::app {
 
 struct RunOptions {
   std::string scene;
@@ -16,13 +17,13 @@ struct RunOptions {
   std::string command_line;  ///< for run.json and log.txt
 };
 
-}  // namespace materia::app
+}  // namespace materia::inline MATERIA_NS::app
 
-namespace materia::scene {
+namespace materia::inline MATERIA_NS::scene {
 struct Scene;
 }
 
-namespace materia::app {
+namespace materia::inline MATERIA_NS::app {
 /// Runs a loaded scene (per dimension: app/run_1d.cpp, run_2d.cpp, run_3d.cpp). Returns the exit code.
 int run_scene_1d(const scene::Scene& s, const RunOptions& o);
 int run_scene_2d(const scene::Scene& s, const RunOptions& o);
@@ -31,4 +32,4 @@ int run_scene_3d(const scene::Scene& s, const RunOptions& o);
 int check_scene_1d(const scene::Scene& s);
 int check_scene_2d(const scene::Scene& s);
 int check_scene_3d(const scene::Scene& s);
-}  // namespace materia::app
+}  // namespace materia::inline MATERIA_NS::app

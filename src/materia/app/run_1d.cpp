@@ -1,7 +1,8 @@
 // The run loop and check report instantiated for 1D, every shape function.
 #include "materia/app/runner.hpp"
+#include "materia/core/types.hpp"
 
-namespace materia::app {
+namespace materia::inline MATERIA_NS::app {
 
 int run_scene_1d(const scene::Scene& s, const RunOptions& o) {
   return run_dimension<1>(s, o);
@@ -10,4 +11,4 @@ int check_scene_1d(const scene::Scene& s) {
   return check_dimension<1>(s);
 }
 
-}  // namespace materia::app
+}  // namespace materia::inline MATERIA_NS::app

@@ -3,6 +3,7 @@
 #pragma once
 #include <omp.h>
 #include <unistd.h>
+#include "materia/core/types.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -21,7 +22,7 @@
 #include "materia/solver/diagnostics.hpp"
 #include "materia/solver/step.hpp"
 
-namespace materia::app {
+namespace materia::inline MATERIA_NS::app {
 
 /// Call f.template operator()<S>() with the shape type of `kind`.
 template <class F>
@@ -163,7 +164,7 @@ int run_loop(const scene::Scene& sc, const RunOptions& o) {
     j.precision(17);
     j << "{\n  \"version\": \"" << version() << "\",\n  \"git_commit\": \"" << git_commit()
       << "\",\n  \"build_type\": \"" << build_type() << "\",\n  \"compiler_flags\": \"" << compiler_flags()
-      << "\",\n  \"precision\": \"double\",\n"
+      << "\",\n  \"precision\": \"" << precision_name << "\",\n"
       << "  \"threads\": " << omp_get_max_threads() << ",\n  \"status\": \"" << status << "\",\n"
       << "  \"command\": \"" << json_escape(o.command_line) << "\",\n";
     if (!error.empty()) j << "  \"error\": \"" << json_escape(error) << "\",\n";
@@ -228,4 +229,4 @@ int check_dimension(const scene::Scene& sc) {
   return 0;
 }
 
-}  // namespace materia::app
+}  // namespace materia::inline MATERIA_NS::app

@@ -2,10 +2,11 @@
 #pragma once
 #include <array>
 #include <vector>
+#include "materia/core/types.hpp"
 
 #include "materia/grid/grid.hpp"
 
-namespace materia::boundary {
+namespace materia::inline MATERIA_NS::boundary {
 
 /// Condition on one face of the grid.
 enum class WallKind {
@@ -164,4 +165,4 @@ void fold_ghost_forces(const Walls<D>& walls, const grid::Grid<D>& g, std::vecto
   });
 }
 
-}  // namespace materia::boundary
+}  // namespace materia::inline MATERIA_NS::boundary

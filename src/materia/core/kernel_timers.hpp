@@ -3,8 +3,9 @@
 #pragma once
 #include <array>
 #include <chrono>
+#include "materia/core/types.hpp"
 
-namespace materia {
+namespace materia::inline MATERIA_NS {
 
 /// The kernels the step is timed by.
 enum class Kernel { sort, activate, p2g, grid, g2p, stress, check, time_step, count };
@@ -39,4 +40,4 @@ class ScopedTimer {
   std::chrono::steady_clock::time_point start_;
 };
 
-}  // namespace materia
+}  // namespace materia::inline MATERIA_NS

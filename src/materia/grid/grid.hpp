@@ -5,10 +5,11 @@
 #include <algorithm>
 #include <cstdint>
 #include <vector>
+#include "materia/core/types.hpp"
 
 #include "materia/grid/grid_geometry.hpp"
 
-namespace materia::grid {
+namespace materia::inline MATERIA_NS::grid {
 
 constexpr int ipow_int(int b, int e) {
   return e == 0 ? 1 : b * ipow_int(b, e - 1);
@@ -126,4 +127,4 @@ struct Grid {
   }
 };
 
-}  // namespace materia::grid
+}  // namespace materia::inline MATERIA_NS::grid

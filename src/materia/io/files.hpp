@@ -4,8 +4,9 @@
 #include <cstdint>
 #include <string>
 #include <vector>
+#include "materia/core/types.hpp"
 
-namespace materia::io {
+namespace materia::inline MATERIA_NS::io {
 
 /// Write `content` to `path` atomically: a reader sees the old file or the whole new one.
 void write_atomically(const std::string& path, const std::string& content);
@@ -23,4 +24,4 @@ std::string vtk_binary(const std::vector<T>& values) {
   return base64(buf.data(), buf.size());
 }
 
-}  // namespace materia::io
+}  // namespace materia::inline MATERIA_NS::io

@@ -3,10 +3,11 @@
 #include <cstdio>
 #include <string>
 #include <vector>
+#include "materia/core/types.hpp"
 
 #include "materia/solver/diagnostics.hpp"
 
-namespace materia::io {
+namespace materia::inline MATERIA_NS::io {
 
 /// Owns the files of one run. Every file is complete at any moment: frames and the .pvd are written
 /// atomically, energy.csv and log.txt are appended a whole line at a time and flushed.
@@ -40,4 +41,4 @@ class OutputDirectory {
 /// Throws InputError otherwise.
 void check_output_directory(const std::string& dir, OutputDirectory::Existing existing);
 
-}  // namespace materia::io
+}  // namespace materia::inline MATERIA_NS::io

@@ -6,11 +6,12 @@
 #include <string>
 #include <type_traits>
 #include <vector>
+#include "materia/core/types.hpp"
 
 #include "materia/io/files.hpp"
 #include "materia/particles/particle_set.hpp"
 
-namespace materia::io {
+namespace materia::inline MATERIA_NS::io {
 
 namespace detail {
 template <class T>
@@ -18,6 +19,10 @@ const char* vtk_type();
 template <>
 inline const char* vtk_type<double>() {
   return "Float64";
+}
+template <>
+inline const char* vtk_type<float>() {
+  return "Float32";
 }
 template <>
 inline const char* vtk_type<std::int64_t>() {
@@ -132,4 +137,4 @@ std::string particles_vtu(const particles::ParticleSet<D>& p, const std::set<std
   return s.str();
 }
 
-}  // namespace materia::io
+}  // namespace materia::inline MATERIA_NS::io

@@ -4,13 +4,14 @@
 #include <string>
 #include <variant>
 #include <vector>
+#include "materia/core/types.hpp"
 
 #include "materia/materials/bar_1d.hpp"
 #include "materia/materials/linear_elastic.hpp"
 #include "materia/materials/neo_hookean.hpp"
 #include "materia/materials/tait_fluid.hpp"
 
-namespace materia::materials {
+namespace materia::inline MATERIA_NS::materials {
 
 /// Parameters of one material, tagged by its model.
 using ModelParams =
@@ -58,4 +59,4 @@ struct MaterialGroup {
 template <class Model>
 inline constexpr bool is_one_dimensional = std::is_same_v<Model, LinearInF> || std::is_same_v<Model, Hencky1D>;
 
-}  // namespace materia::materials
+}  // namespace materia::inline MATERIA_NS::materials

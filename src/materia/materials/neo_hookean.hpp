@@ -2,10 +2,11 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include "materia/core/types.hpp"
 
 #include "materia/materials/point_state.hpp"
 
-namespace materia::materials {
+namespace materia::inline MATERIA_NS::materials {
 
 /// Compressible neo-Hookean solid (Bonet & Wood 2008, eq. 6.28):
 ///   W = mu/2 (tr(F^T F) - 3) - mu ln J + lambda/2 (ln J)^2
@@ -63,4 +64,4 @@ struct NeoHookean {
   }
 };
 
-}  // namespace materia::materials
+}  // namespace materia::inline MATERIA_NS::materials

@@ -3,11 +3,12 @@
 #include <cmath>
 #include <limits>
 #include <type_traits>
+#include "materia/core/types.hpp"
 
 #include "materia/materials/material.hpp"
 #include "materia/particles/particle_set.hpp"
 
-namespace materia::materials {
+namespace materia::inline MATERIA_NS::materials {
 
 /// Advance F = (I + dt L) F and update the stress of every particle (Cauchy, Pa) with its model.
 /// Precondition: velocity_gradient holds L for the step.
@@ -91,4 +92,4 @@ Real max_wave_speed(const std::vector<Material>& materials, const std::vector<Ma
   return fastest_particle(materials, groups, p).speed;
 }
 
-}  // namespace materia::materials
+}  // namespace materia::inline MATERIA_NS::materials

@@ -2,10 +2,11 @@
 #pragma once
 #include <cstdint>
 #include <vector>
+#include "materia/core/types.hpp"
 
 #include "materia/core/vec.hpp"
 
-namespace materia::particles {
+namespace materia::inline MATERIA_NS::particles {
 
 /// All particles of a run. Every array has size(); fields are in SI units, current configuration
 /// unless named otherwise.
@@ -86,4 +87,4 @@ struct ParticleSet {
   }
 };
 
-}  // namespace materia::particles
+}  // namespace materia::inline MATERIA_NS::particles

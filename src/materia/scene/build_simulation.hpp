@@ -3,13 +3,14 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include "materia/core/types.hpp"
 
 #include "materia/core/error.hpp"
 #include "materia/scene/scene.hpp"
 #include "materia/solver/checks.hpp"
 #include "materia/solver/simulation.hpp"
 
-namespace materia::scene {
+namespace materia::inline MATERIA_NS::scene {
 
 /// Grid geometry of the scene in dimension D.
 template <int D>
@@ -183,4 +184,4 @@ std::unique_ptr<solver::Simulation<D>> build_simulation(const Scene& s) {
   return sim;
 }
 
-}  // namespace materia::scene
+}  // namespace materia::inline MATERIA_NS::scene

@@ -1,11 +1,12 @@
 // muParser-backed scene expressions.
 #include "materia/scene/expression.hpp"
+#include "materia/core/types.hpp"
 
 #include <muParser.h>
 
 #include "materia/core/error.hpp"
 
-namespace materia::scene {
+namespace materia::inline MATERIA_NS::scene {
 
 Expression::Expression(Real value) : source_(std::to_string(value)), constant_(value) {}
 
@@ -18,7 +19,7 @@ void Expression::compile(const std::string& where) {
   vars_ = std::make_unique<ExprVars>();
   parser_ = std::make_unique<mu::Parser>();
   try {
-    auto define = [&](const char* name, Real* ptr) {
+    auto define = [&](const char* name, double* ptr) {
       if (allowed_.find(name[0]) != std::string::npos) parser_->DefineVar(name, ptr);
     };
     define("x", &vars_->x);
@@ -41,7 +42,7 @@ void Expression::compile(const std::string& where) {
       if (name == "x" || name == "y" || name == "z") uses_position_ = true;
     }
     if (used.empty()) {
-      constant_ = parser_->Eval();
+      constant_ = static_cast<Real>(parser_->Eval());
       parser_.reset();
       vars_.reset();
     }
@@ -74,7 +75,7 @@ Expression::~Expression() = default;
 Real Expression::eval(const ExprVars& v) const {
   if (!parser_) return constant_;
   *vars_ = v;
-  return parser_->Eval();
+  return static_cast<Real>(parser_->Eval());
 }
 
-}  // namespace materia::scene
+}  // namespace materia::inline MATERIA_NS::scene

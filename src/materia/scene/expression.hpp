@@ -10,12 +10,12 @@ namespace mu {
 class Parser;
 }
 
-namespace materia::scene {
+namespace materia::inline MATERIA_NS::scene {
 
 /// Values of the variables an expression may read: x y z (current position, m), X Y Z (initial
-/// position, m), t (time, s).
+/// position, m), t (time, s). Always double (muParser's value type), in either precision's build.
 struct ExprVars {
-  Real x = 0, y = 0, z = 0, X = 0, Y = 0, Z = 0, t = 0;
+  double x = 0, y = 0, z = 0, X = 0, Y = 0, Z = 0, t = 0;
 };
 
 /// A compiled expression or a constant. Evaluation is not thread-safe: use one copy per thread
@@ -51,4 +51,4 @@ class Expression {
   std::unique_ptr<mu::Parser> parser_;
 };
 
-}  // namespace materia::scene
+}  // namespace materia::inline MATERIA_NS::scene

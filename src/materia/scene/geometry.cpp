@@ -1,10 +1,11 @@
 // Point-in-geometry tests and bounding boxes.
 #include "materia/scene/geometry.hpp"
+#include "materia/core/types.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace materia::scene {
+namespace materia::inline MATERIA_NS::scene {
 
 bool Geometry::contains(const Real* x, int dim) const {
   switch (kind) {
@@ -90,4 +91,4 @@ void Geometry::bounds(int dim, std::vector<Real>& lo, std::vector<Real>& hi) con
   }
 }
 
-}  // namespace materia::scene
+}  // namespace materia::inline MATERIA_NS::scene

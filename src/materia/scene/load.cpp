@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include "materia/core/types.hpp"
 
 #include "materia/core/error.hpp"
 #include "materia/scene/material_catalog.hpp"
@@ -12,7 +13,7 @@
 #include "materia/scene/scene.hpp"
 #include "materia/scene/suggest.hpp"
 
-namespace materia::scene {
+namespace materia::inline MATERIA_NS::scene {
 
 const char* shape_name(ShapeKind s) {
   switch (s) {
@@ -81,7 +82,7 @@ const std::vector<std::string> face_names = {"x_min", "x_max", "y_min", "y_max",
 void read_simulation(toml::table& t, const std::string& file, Scene& s) {
   TableReader r(t, file, "[simulation]",
                 {"dimension", "end_time", "time_step", "shape", "transfer", "flip_ratio", "scheme", "gravity",
-                 "gravity_ramp", "damping"});
+                 "gravity_ramp", "damping", "precision"});
   const long dim = r.integer("dimension", 2);
   if (dim < 1 || dim > 3) r.fail("dimension", "must be 1, 2 or 3");
   s.dimension = static_cast<int>(dim);
@@ -132,6 +133,7 @@ void read_simulation(toml::table& t, const std::string& file, Scene& s) {
   set.gravity_ramp = r.real("gravity_ramp", "s", 0.0);
   r.non_negative("gravity_ramp", set.gravity_ramp);
   set.damping = r.real("damping", "1/s", 0.0);
+  s.precision = r.choice("precision", {"double", "single"}, "double");
   r.non_negative("damping", set.damping);
 }
 
@@ -146,7 +148,7 @@ void read_grid(toml::table& t, const std::string& file, Scene& s) {
     if (!(s.size[static_cast<std::size_t>(a)] > 0)) r.fail("size", "must be positive in every direction");
     if (!(n <= 1e8))
       r.fail("size", "gives " + std::to_string(n) + " cells in one direction; at most 1e8 (use a larger cell_size)");
-    if (std::abs(n - std::round(n)) > 1e-6 * std::max(1.0, n) || std::round(n) < 1)
+    if (std::abs(n - std::round(n)) > 1e-6 * std::max(Real(1), n) || std::round(n) < 1)
       r.fail("size",
              "must be a whole number of cells: size[" + std::to_string(a) + "] / cell_size = " + std::to_string(n));
   }
@@ -409,4 +411,4 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   return s;
 }
 
-}  // namespace materia::scene
+}  // namespace materia::inline MATERIA_NS::scene

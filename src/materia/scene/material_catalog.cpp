@@ -1,12 +1,13 @@
 // Material catalog and [[material]] parsing.
 #include "materia/scene/material_catalog.hpp"
+#include "materia/core/types.hpp"
 
 #include <algorithm>
 
 #include "materia/core/error.hpp"
 #include "materia/scene/suggest.hpp"
 
-namespace materia::scene {
+namespace materia::inline MATERIA_NS::scene {
 
 namespace {
 const std::vector<ParamInfo> elastic_params = {
@@ -126,4 +127,4 @@ materials::Material parse_material(toml::table& t, const std::string& file, int 
   return m;
 }
 
-}  // namespace materia::scene
+}  // namespace materia::inline MATERIA_NS::scene

@@ -1,5 +1,6 @@
 // Dotted-path overrides of a parsed scene.
 #include "materia/scene/overrides.hpp"
+#include "materia/core/types.hpp"
 
 #include <sstream>
 #include <vector>
@@ -7,7 +8,7 @@
 #include "materia/core/error.hpp"
 #include "materia/scene/suggest.hpp"
 
-namespace materia::scene {
+namespace materia::inline MATERIA_NS::scene {
 
 namespace {
 std::vector<std::string> split(const std::string& s, char sep) {
@@ -69,4 +70,4 @@ void apply_override(toml::table& root, const std::string& assignment) {
   v.node()->visit([&](auto& x) { t->insert_or_assign(path.back(), x); });
 }
 
-}  // namespace materia::scene
+}  // namespace materia::inline MATERIA_NS::scene

@@ -1,5 +1,6 @@
 // Located, typed reading of TOML tables.
 #include "materia/scene/reader.hpp"
+#include "materia/core/types.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +8,7 @@
 #include "materia/core/error.hpp"
 #include "materia/scene/suggest.hpp"
 
-namespace materia::scene {
+namespace materia::inline MATERIA_NS::scene {
 
 TableReader::TableReader(toml::table& table, std::string file, std::string context, std::vector<std::string> valid)
     : table_(table), file_(std::move(file)), context_(std::move(context)) {
@@ -154,4 +155,4 @@ void TableReader::non_negative(const std::string& key, Real v) const {
   if (!(v >= 0)) fail(key, "must be zero or positive (got " + std::to_string(v) + ")");
 }
 
-}  // namespace materia::scene
+}  // namespace materia::inline MATERIA_NS::scene

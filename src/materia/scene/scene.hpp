@@ -5,6 +5,7 @@
 #include <set>
 #include <string>
 #include <vector>
+#include "materia/core/types.hpp"
 
 #include "materia/boundary/walls.hpp"
 #include "materia/materials/material.hpp"
@@ -13,7 +14,7 @@
 #include "materia/solver/settings.hpp"
 #include "materia/transfer/transfer.hpp"
 
-namespace materia::scene {
+namespace materia::inline MATERIA_NS::scene {
 
 /// Shape function families.
 enum class ShapeKind { linear, gimp, cpgimp, cpdi, bspline2, bspline3 };
@@ -49,7 +50,8 @@ struct Scene {
   std::string title;
   int dimension = 2;
   ShapeKind shape = ShapeKind::bspline2;
-  solver::Settings<3> settings;  ///< gravity with unused components 0
+  std::string precision = "double";  ///< floating-point precision of the run: "double" or "single"
+  solver::Settings<3> settings;      ///< gravity with unused components 0
   std::vector<Real> origin, size;
   Real cell_size = 0;
   std::array<Wall, 6> walls;
@@ -75,4 +77,4 @@ const std::vector<std::string>& particle_field_names();
 /// Throws InputError naming file, line, column and the fix.
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides);
 
-}  // namespace materia::scene
+}  // namespace materia::inline MATERIA_NS::scene

@@ -2,8 +2,9 @@
 #pragma once
 #include <string>
 #include <vector>
+#include "materia/core/types.hpp"
 
-namespace materia::scene {
+namespace materia::inline MATERIA_NS::scene {
 
 /// The candidate closest to `word` by edit distance, or "" if none is close.
 std::string closest(const std::string& word, const std::vector<std::string>& candidates);
@@ -11,4 +12,4 @@ std::string closest(const std::string& word, const std::vector<std::string>& can
 /// ", did you mean 'x'?" or "", plus the list of valid names.
 std::string suggestion(const std::string& word, const std::vector<std::string>& candidates);
 
-}  // namespace materia::scene
+}  // namespace materia::inline MATERIA_NS::scene

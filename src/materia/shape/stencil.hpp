@@ -5,12 +5,13 @@
 #include <array>
 #include <cmath>
 #include <type_traits>
+#include "materia/core/types.hpp"
 
 #include "materia/core/vec.hpp"
 #include "materia/grid/grid_geometry.hpp"
 #include "materia/shape/kernels_1d.hpp"
 
-namespace materia::shape {
+namespace materia::inline MATERIA_NS::shape {
 
 constexpr int ipow(int b, int e) {
   return e == 0 ? 1 : b * ipow(b, e - 1);
@@ -138,4 +139,4 @@ bool compute_stencil(const grid::GridGeometry<D>& geo, const Vec<D>& x, const Ma
   }
 }
 
-}  // namespace materia::shape
+}  // namespace materia::inline MATERIA_NS::shape

@@ -2,9 +2,10 @@
 // 1D weights per direction (the W^D node weights are formed on the fly, so nothing of size W^D is
 // stored), for CPDI the full stencil. One visitor walks the nodes either way.
 #pragma once
+#include "materia/core/types.hpp"
 #include "materia/shape/stencil.hpp"
 
-namespace materia::shape {
+namespace materia::inline MATERIA_NS::shape {
 
 /// The weights of one particle: base node, 1D weights w and derivatives dw (1/m) per direction.
 template <int D, class S>
@@ -89,4 +90,4 @@ struct AffineTable {
   }
 };
 
-}  // namespace materia::shape
+}  // namespace materia::inline MATERIA_NS::shape

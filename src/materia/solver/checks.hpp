@@ -4,11 +4,12 @@
 #include <sstream>
 #include <string>
 #include <vector>
+#include "materia/core/types.hpp"
 
 #include "materia/core/error.hpp"
 #include "materia/solver/simulation.hpp"
 
-namespace materia::solver {
+namespace materia::inline MATERIA_NS::solver {
 
 template <int D>
 std::string format_position(const Vec<D>& x) {
@@ -73,4 +74,4 @@ void check_particles(const Simulation<D>& sim) {
   throw RunError(msg.str());
 }
 
-}  // namespace materia::solver
+}  // namespace materia::inline MATERIA_NS::solver

@@ -1,9 +1,10 @@
 // Run-time settings of the explicit solver, all chosen outside the particle loops.
 #pragma once
+#include "materia/core/types.hpp"
 #include "materia/core/vec.hpp"
 #include "materia/transfer/transfer.hpp"
 
-namespace materia::solver {
+namespace materia::inline MATERIA_NS::solver {
 
 /// How the time step is chosen.
 enum class TimeStepMode { fixed, cfl };
@@ -35,4 +36,4 @@ struct Settings {
   }
 };
 
-}  // namespace materia::solver
+}  // namespace materia::inline MATERIA_NS::solver

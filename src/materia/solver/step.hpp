@@ -1,12 +1,13 @@
 // One explicit MPM step as a list of verbs; USF, USL and MUSL reorder the same verbs.
 #pragma once
 #include "materia/boundary/walls.hpp"
+#include "materia/core/types.hpp"
 #include "materia/materials/update_stress.hpp"
 #include "materia/solver/checks.hpp"
 #include "materia/solver/grid_update.hpp"
 #include "materia/transfer/g2p.hpp"
 
-namespace materia::solver {
+namespace materia::inline MATERIA_NS::solver {
 
 /// Advance the simulation by dt (s) with shape function S.
 /// USL (Sulsky et al. 1994): stress updated after the grid solve, from the new grid velocity.
@@ -112,4 +113,4 @@ Real stable_time_step(Simulation<D>& sim) {
   return dt;
 }
 
-}  // namespace materia::solver
+}  // namespace materia::inline MATERIA_NS::solver

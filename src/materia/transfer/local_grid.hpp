@@ -4,10 +4,11 @@
 #pragma once
 #include <array>
 #include <vector>
+#include "materia/core/types.hpp"
 
 #include "materia/grid/particle_blocks.hpp"
 
-namespace materia::transfer {
+namespace materia::inline MATERIA_NS::transfer {
 
 /// A node record of L lanes: the fields a pass moves between particles and one node, packed so that
 /// one node's update is one vector operation (GCC/Clang vector extension; the compiler maps it to
@@ -90,4 +91,4 @@ void for_each_reached_node(const typename grid::ParticleBlocks<D>::Bin& bin, Fn&
   }
 }
 
-}  // namespace materia::transfer
+}  // namespace materia::inline MATERIA_NS::transfer

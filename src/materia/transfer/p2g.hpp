@@ -3,6 +3,7 @@
 // through block-local grids, so every node sum has a fixed order.
 #pragma once
 #include "materia/core/error.hpp"
+#include "materia/core/types.hpp"
 #include "materia/grid/grid.hpp"
 #include "materia/grid/particle_blocks.hpp"
 #include "materia/particles/particle_set.hpp"
@@ -10,7 +11,7 @@
 #include "materia/transfer/local_grid.hpp"
 #include "materia/transfer/transfer.hpp"
 
-namespace materia::transfer {
+namespace materia::inline MATERIA_NS::transfer {
 
 /// The particle domain the stencil of S reads, in the current configuration (m): CPDI the deformed
 /// vectors r_a = F r_a^0; cpGIMP the half-lengths lp_a = lp0_a |F e_a| (the stretch of the domain's
@@ -215,4 +216,4 @@ void p2g(const particles::ParticleSet<D>& p, const grid::ParticleBlocks<D>& bloc
   with_transfer(t, run);
 }
 
-}  // namespace materia::transfer
+}  // namespace materia::inline MATERIA_NS::transfer
