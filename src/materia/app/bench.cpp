@@ -23,12 +23,13 @@ namespace materia::inline MATERIA_NS::app {
 namespace {
 
 /// The calibration deck (shared/calibration/common.hpp) with a block of n^3 cells (2 x 2 x 2
-/// particles per cell) in a box of 1.5 n cells, cell size 1/32 m, dt = 1e-4 s, neo-Hookean
+/// particles per cell) in a box of 1.5 n cells (rounded up), cell size 1/32 m, dt = 1e-4 s, neo-Hookean
 /// E = 1e6, nu = 0.3, rho = 1000, gravity -9.81 along z. Initial velocity (2, 1, -1) plus, for
 /// shear != 0, s (z - zc, 0, x - xc). n = 32 is the deck (262,144 particles).
 std::string block_deck(int n, const std::string& shape, const std::string& transfer, const std::string& scheme,
                        double shear) {
-  const double h = 1.0 / 32, box = 1.5 * n * h, x0 = 0.25 * n * h, z0 = 0.125 * n * h, side = n * h;
+  const int box_cells = (3 * n + 1) / 2;  // 1.5 n, rounded up to whole cells (48 for the deck)
+  const double h = 1.0 / 32, box = box_cells * h, x0 = 0.25 * n * h, z0 = 0.125 * n * h, side = n * h;
   const double xc = x0 + side / 2, zc = z0 + side / 2;
   std::ostringstream s;
   s.precision(17);

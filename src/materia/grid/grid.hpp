@@ -74,10 +74,15 @@ struct Grid {
     for (std::size_t s = 0; s < active.size(); ++s)
       slot_of[static_cast<std::size_t>(active[s])] = static_cast<std::int32_t>(s);
     const std::size_t n = active.size() * static_cast<std::size_t>(nodes_per_block);
-    mass.assign(n, 0);
-    for (auto* f : {&momentum, &force, &external_force}) f->assign(n, Vec<D>{});
-    velocity.resize(n);
-    velocity_new.resize(n);
+    for (auto* f : {&mass}) f->resize(n);
+    for (auto* f : {&momentum, &force, &external_force, &velocity, &velocity_new}) f->resize(n);
+    const auto nn = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t k = 0; k < nn; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      mass[i] = 0;
+      momentum[i] = force[i] = external_force[i] = Vec<D>{};
+    }
   }
   /// Every block active (small grids: tests, grid output).
   void activate_all() {
@@ -121,7 +126,9 @@ struct Grid {
   }
 
   /// Bytes held per stored node, and per block of the domain (the slot table).
-  static constexpr std::size_t bytes_per_node() { return sizeof(Real) + 5 * sizeof(Vec<D>); }
+  static constexpr std::size_t bytes_per_node() {
+    return sizeof(Real) + 5 * sizeof(Vec<D>);
+  }
   static constexpr std::size_t bytes_per_block() {
     return static_cast<std::size_t>(nodes_per_block) * bytes_per_node() + sizeof(std::int64_t);
   }

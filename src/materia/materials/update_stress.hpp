@@ -1,5 +1,6 @@
 // Stress update of every material group: one dispatch per group, then a loop over its particles.
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <type_traits>
@@ -10,31 +11,41 @@
 
 namespace materia::inline MATERIA_NS::materials {
 
-/// Advance F = (I + dt L) F and update the stress of every particle (Cauchy, Pa) with its model.
-/// Precondition: velocity_gradient holds L for the step.
+/// F = (I + dt L) F and the stress (Cauchy, Pa) of particle i with Model. Precondition:
+/// velocity_gradient holds L for the step.
+template <class Model, int D>
+inline void update_point(const typename Model::Params& params, particles::ParticleSet<D>& p, std::size_t i, Real dt) {
+  p.deformation[i] = (Mat<D>::identity() + dt * p.velocity_gradient[i]) * p.deformation[i];
+  if constexpr (std::is_same_v<Model, TaitFluid>) TaitFluid::regularize(p.deformation[i]);
+  PointState<D> s{p.deformation[i], p.velocity_gradient[i], p.volume0[i],
+                  p.stress[i],      p.strain_energy[i],     p.dissipated_energy[i]};
+  Model::update(params, dt, s);
+}
+
+/// Update the particles index[0 .. n) (all of one material m): one dispatch, then an inlined loop.
+template <int D, class I>
+void update_stress_of(const Material& m, particles::ParticleSet<D>& p, const I* index, std::size_t n, Real dt) {
+  std::visit(
+      [&](const auto& params) {
+        using Model = typename ModelOf<std::decay_t<decltype(params)>>::type;
+        if constexpr (!(is_one_dimensional<Model> && D != 1))  // else rejected when the scene loads
+          for (std::size_t k = 0; k < n; ++k) update_point<Model>(params, p, static_cast<std::size_t>(index[k]), dt);
+      },
+      m.params);
+}
+
+/// Advance F = (I + dt L) F and update the stress of every particle (Cauchy, Pa) with its model,
+/// group by group (one dispatch per group and thread chunk).
 template <int D>
 void update_stress(const std::vector<Material>& materials, const std::vector<MaterialGroup>& groups,
                    particles::ParticleSet<D>& p, Real dt) {
+  constexpr std::ptrdiff_t chunk = 1024;
   for (const MaterialGroup& group : groups) {
-    std::visit(
-        [&](const auto& params) {
-          using Model = typename ModelOf<std::decay_t<decltype(params)>>::type;
-          if constexpr (is_one_dimensional<Model> && D != 1) {
-            return;  // rejected when the scene loads
-          } else {
-            const auto n = static_cast<std::ptrdiff_t>(group.particles.size());
+    const Material& m = materials[static_cast<std::size_t>(group.material)];
+    const auto n = static_cast<std::ptrdiff_t>(group.particles.size());
 #pragma omp parallel for schedule(static)
-            for (std::ptrdiff_t k = 0; k < n; ++k) {
-              const std::size_t i = group.particles[static_cast<std::size_t>(k)];
-              p.deformation[i] = (Mat<D>::identity() + dt * p.velocity_gradient[i]) * p.deformation[i];
-              if constexpr (std::is_same_v<Model, TaitFluid>) TaitFluid::regularize(p.deformation[i]);
-              PointState<D> s{p.deformation[i], p.velocity_gradient[i], p.volume0[i],
-                              p.stress[i],      p.strain_energy[i],     p.dissipated_energy[i]};
-              Model::update(params, dt, s);
-            }
-          }
-        },
-        materials[static_cast<std::size_t>(group.material)].params);
+    for (std::ptrdiff_t c = 0; c < n; c += chunk)
+      update_stress_of(m, p, group.particles.data() + c, static_cast<std::size_t>(std::min(chunk, n - c)), dt);
   }
 }
 

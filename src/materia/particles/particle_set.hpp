@@ -63,10 +63,9 @@ struct ParticleSet {
   /// Reorder every array: new particle j is old particle order[j] (a permutation). In place, by
   /// following the permutation's cycles, so no array is ever held twice.
   void permute(const std::vector<std::uint32_t>& order) {
-    std::vector<bool> done(order.size());
     auto apply = [&](auto& v) {
       if (v.size() != order.size()) return;  // an optional array that is not stored
-      std::fill(done.begin(), done.end(), false);
+      std::vector<bool> done(order.size());
       for (std::size_t j = 0; j < order.size(); ++j) {
         if (done[j]) continue;
         auto first = v[j];
@@ -81,9 +80,28 @@ struct ParticleSet {
         v[k] = first;
       }
     };
-    apply(id), apply(body), apply(material), apply(mass), apply(volume0), apply(position), apply(position0);
-    apply(velocity), apply(affine), apply(velocity_gradient), apply(deformation), apply(stress), apply(domain0);
-    apply(body_force), apply(strain_energy), apply(dissipated_energy);
+    // The arrays are independent: permute them concurrently.
+#pragma omp parallel for schedule(dynamic, 1)
+    for (int f = 0; f < 16; ++f) {
+      switch (f) {
+        case 0: apply(id); break;
+        case 1: apply(body); break;
+        case 2: apply(material); break;
+        case 3: apply(mass); break;
+        case 4: apply(volume0); break;
+        case 5: apply(position); break;
+        case 6: apply(position0); break;
+        case 7: apply(velocity); break;
+        case 8: apply(affine); break;
+        case 9: apply(velocity_gradient); break;
+        case 10: apply(deformation); break;
+        case 11: apply(stress); break;
+        case 12: apply(domain0); break;
+        case 13: apply(body_force); break;
+        case 14: apply(strain_energy); break;
+        default: apply(dissipated_energy); break;
+      }
+    }
   }
 };
 

@@ -54,24 +54,35 @@ std::string describe(ParticleProblem problem, const particles::ParticleSet<D>& p
   return "is valid";
 }
 
-/// Throw a RunError naming the step, particle id, body and position of the first bad particle.
+/// No particle has a problem.
+inline constexpr std::size_t no_problem = static_cast<std::size_t>(-1);
+
+/// Throw a RunError naming the step, particle id, body and position of particle `first` (the
+/// smallest index with a problem), unless it is no_problem.
 template <int D>
-void check_particles(const Simulation<D>& sim) {
+void report_particle_problem(const Simulation<D>& sim, std::size_t first) {
+  if (first == no_problem) return;
   const auto& p = sim.particles;
-  const auto n = static_cast<std::ptrdiff_t>(p.size());
-  std::size_t first = static_cast<std::size_t>(-1);
-#pragma omp parallel for schedule(static) reduction(min : first)
-  for (std::ptrdiff_t k = 0; k < n; ++k) {
-    const auto i = static_cast<std::size_t>(k);
-    if (i < first && particle_problem(p, i, sim.geometry()) != ParticleProblem::none) first = i;
-  }
-  if (first == static_cast<std::size_t>(-1)) return;
   std::ostringstream msg;
   msg.precision(6);
   msg << "step " << sim.step << " (t = " << sim.time << " s): particle " << p.id[first] << " of body '"
       << sim.body_names[static_cast<std::size_t>(p.body[first])] << "' at " << format_position(p.position[first]) << " "
       << describe(particle_problem(p, first, sim.geometry()), p, first, sim.geometry());
   throw RunError(msg.str());
+}
+
+/// Throw a RunError naming the step, particle id, body and position of the first bad particle.
+template <int D>
+void check_particles(const Simulation<D>& sim) {
+  const auto& p = sim.particles;
+  const auto n = static_cast<std::ptrdiff_t>(p.size());
+  std::size_t first = no_problem;
+#pragma omp parallel for schedule(static) reduction(min : first)
+  for (std::ptrdiff_t k = 0; k < n; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    if (i < first && particle_problem(p, i, sim.geometry()) != ParticleProblem::none) first = i;
+  }
+  report_particle_problem(sim, first);
 }
 
 }  // namespace materia::inline MATERIA_NS::solver

@@ -1,5 +1,8 @@
 // One explicit MPM step as a list of verbs; USF, USL and MUSL reorder the same verbs.
 #pragma once
+#include <algorithm>
+#include <vector>
+
 #include "materia/boundary/walls.hpp"
 #include "materia/core/types.hpp"
 #include "materia/materials/update_stress.hpp"
@@ -37,6 +40,8 @@ void step(Simulation<D>& sim, Real dt) {
   timed(Kernel::activate, [&] { grid::activate_blocks(sim.blocks, g, boundary::mirrored_faces(walls)); });
   // USF updates the stress between the two deposits; USL and MUSL deposit everything at once.
   const bool usf = set.scheme == transfer::Scheme::usf;
+  std::size_t first_problem = no_problem;  // found by the fused USL pass
+  bool checked = false;
   auto deposit = [&](Deposit what) {
     timed(Kernel::p2g, [&] { transfer::p2g<D, S>(p, sim.blocks, g, set.transfer, what, body); });
   };
@@ -72,8 +77,28 @@ void step(Simulation<D>& sim, Real dt) {
   switch (set.scheme) {
     case transfer::Scheme::usf: g2p_velocity(Advect::position); break;
     case transfer::Scheme::usl:
-      g2p_velocity(Advect::position);
-      stress();
+      // G2P, and per chunk of 64 particles of a bin, while they are in cache, the stress update
+      // (one dispatch per run of one material) and the particle checks.
+      checked = true;
+      timed(Kernel::g2p, [&] {
+        std::vector<std::size_t> bad(sim.blocks.bins.size(), no_problem);
+        auto stress_and_check = [&](const auto& bin, std::size_t j0, std::size_t j1) {
+          const auto* order = sim.blocks.order.data();
+          for (std::size_t j = j0; j < j1;) {
+            const int m = p.material[order[j]];
+            std::size_t e = j + 1;
+            while (e < j1 && p.material[order[e]] == m) ++e;
+            materials::update_stress_of(sim.materials[static_cast<std::size_t>(m)], p, order + j, e - j, dt);
+            j = e;
+          }
+          std::size_t& first = bad[static_cast<std::size_t>(&bin - sim.blocks.bins.data())];
+          for (std::size_t j = j0; j < j1; ++j)
+            if (particle_problem(p, order[j], g.geometry) != ParticleProblem::none)
+              first = std::min<std::size_t>(first, order[j]);
+        };
+        transfer::g2p_velocity<D, S>(g, sim.blocks, p, update, dt, Advect::position, stress_and_check);
+        for (std::size_t b : bad) first_problem = std::min(first_problem, b);
+      });
       break;
     case transfer::Scheme::musl:
       g2p_velocity(Advect::none);
@@ -94,7 +119,10 @@ void step(Simulation<D>& sim, Real dt) {
   sim.time += dt;
   sim.step += 1;
   sim.last_dt = dt;
-  timed(Kernel::check, [&] { check_particles(sim); });
+  if (checked)
+    report_particle_problem(sim, first_problem);
+  else
+    timed(Kernel::check, [&] { check_particles(sim); });
 }
 
 /// The stable time step (s) from the time-step control at the current state.

@@ -19,13 +19,22 @@ struct StencilSums {
   Lanes<L> gradient[D]{};
 };
 
+/// Nothing more to do for a bin after its G2P.
+struct NoBinWork {
+  template <class Bin>
+  void operator()(const Bin&, std::size_t, std::size_t) const {}
+};
+
 /// For every bin in parallel: copy the grid velocities the bin reaches into the thread's local grid
 /// (lanes 0..D-1 velocity_new, with `old_velocity` lanes D..2D-1 velocity), then for each of its
 /// particles form the StencilSums and call body(i, sums, d0) (d0 = x_base - x_p): each call may write
-/// particle i only. A CPDI domain too large for its stencil is reported after the loop.
-template <int D, class S, int L, bool Moments, bool Gradients, class Body>
+/// particle i only; after each chunk of the bin's particles order[j0 .. j1), after(bin, j0, j1),
+/// which may write those particles (work fused into the pass while they are in cache). A CPDI domain too large for its
+/// stencil is reported after the loop.
+template <int D, class S, int L, bool Moments, bool Gradients, class Body, class After = NoBinWork>
 void for_each_particle_sums(const grid::Grid<D>& g, const grid::ParticleBlocks<D>& blocks,
-                            const particles::ParticleSet<D>& p, bool old_velocity, Body&& body) {
+                            const particles::ParticleSet<D>& p, bool old_velocity, Body&& body,
+                            After&& after = After{}) {
   using V = Lanes<L>;
   constexpr auto& offsets = StencilOffsets<D, S::width>::local;
   const std::size_t failed = grid::for_each_bin(blocks, [&](std::size_t q) {
@@ -41,27 +50,32 @@ void for_each_particle_sums(const grid::Grid<D>& g, const grid::ParticleBlocks<D
     });
     const auto corner = LocalGrid<D>::corner(bin.coord);
     std::size_t bad = no_failure;
-    for (std::size_t j = bin.begin; j < bin.end; ++j) {
-      const std::size_t i = blocks.order[j];
-      shape::Weights<D, S> wt;
-      if (!particle_weights<D, S>(p, i, g.geometry, wt)) {
-        bad = std::min(bad, i);
-        continue;
+    constexpr std::size_t chunk = 64;  // particles per call of after(): still in L1/L2
+    for (std::size_t j0 = bin.begin; j0 < bin.end; j0 += chunk) {
+      const std::size_t j1 = std::min(bin.end, j0 + chunk);
+      for (std::size_t j = j0; j < j1; ++j) {
+        const std::size_t i = blocks.order[j];
+        shape::Weights<D, S> wt;
+        if (!particle_weights<D, S>(p, i, g.geometry, wt)) {
+          bad = std::min(bad, i);
+          continue;
+        }
+        const V* const at = lg.data() + LocalGrid<D>::index(wt.base, corner);
+        StencilSums<D, L> sums;
+        shape::for_each_weight<D, S, Gradients>(wt, [&](int n, Real w, const Vec<D>& gw, const std::array<int, D>& o) {
+          const V r = at[offsets[static_cast<std::size_t>(n)]];
+          sums.s0 += w * r;
+          if constexpr (Moments)
+            for (int a = 0; a < D; ++a) {
+              const int oa = o[static_cast<std::size_t>(a)];
+              if (oa != 0) sums.moment[a] += (w * static_cast<Real>(oa)) * r;
+            }
+          if constexpr (Gradients)
+            for (int b = 0; b < D; ++b) sums.gradient[b] += gw[b] * r;
+        });
+        body(i, sums, g.geometry.node_position(wt.base) - p.position[i]);
       }
-      const V* const at = lg.data() + LocalGrid<D>::index(wt.base, corner);
-      StencilSums<D, L> sums;
-      shape::for_each_weight<D, S, Gradients>(wt, [&](int n, Real w, const Vec<D>& gw, const std::array<int, D>& o) {
-        const V r = at[offsets[static_cast<std::size_t>(n)]];
-        sums.s0 += w * r;
-        if constexpr (Moments)
-          for (int a = 0; a < D; ++a) {
-            const int oa = o[static_cast<std::size_t>(a)];
-            if (oa != 0) sums.moment[a] += (w * static_cast<Real>(oa)) * r;
-          }
-        if constexpr (Gradients)
-          for (int b = 0; b < D; ++b) sums.gradient[b] += gw[b] * r;
-      });
-      body(i, sums, g.geometry.node_position(wt.base) - p.position[i]);
+      if (bad == no_failure) after(bin, j0, j1);
     }
     return bad;
   });
@@ -100,9 +114,9 @@ enum class Advect { position, none };
 /// APIC/MLS v_p = sum w v_new and C_p = sum w v_new (x_i - x_p)^T D_p^-1 (Jiang et al. 2015, eq. 8),
 /// or C_p = sum v_new grad w^T for shapes without a constant D_p. With Advect::position also
 /// x_p += dt sum w v_new and L_p = sum v_new grad w^T (MLS: L_p = C_p).
-template <int D, class S, Transfer T>
+template <int D, class S, Transfer T, class After>
 void g2p_velocity_kernel(const grid::Grid<D>& g, const grid::ParticleBlocks<D>& blocks, particles::ParticleSet<D>& p,
-                         Real flip_ratio, Real dt, Advect advect) {
+                         Real flip_ratio, Real dt, Advect advect, After&& after) {
   constexpr bool mls = uses_mls_gradient<S, T>;
   constexpr bool moment = is_affine(T) && HasConstantInertia<S>;  // C_p from sum w v (x_i - x_p)^T
   constexpr bool flip = T == Transfer::flip;
@@ -134,14 +148,16 @@ void g2p_velocity_kernel(const grid::Grid<D>& g, const grid::ParticleBlocks<D>& 
         p.velocity_gradient[i] = grad_v;
     }
   };
-  for_each_particle_sums<D, S, L, moment, !mls>(g, blocks, p, flip, body);
+  for_each_particle_sums<D, S, L, moment, !mls>(g, blocks, p, flip, body, after);
 }
 
-template <int D, class S>
+/// after(bin, j0, j1) runs on each chunk of a bin's particles once they are updated
+/// (see for_each_particle_sums).
+template <int D, class S, class After = NoBinWork>
 void g2p_velocity(const grid::Grid<D>& g, const grid::ParticleBlocks<D>& blocks, particles::ParticleSet<D>& p,
-                  const VelocityUpdate& u, Real dt, Advect advect) {
+                  const VelocityUpdate& u, Real dt, Advect advect, After&& after = After{}) {
   with_transfer(u.transfer,
-                [&]<Transfer T>() { g2p_velocity_kernel<D, S, T>(g, blocks, p, u.flip_ratio, dt, advect); });
+                [&]<Transfer T>() { g2p_velocity_kernel<D, S, T>(g, blocks, p, u.flip_ratio, dt, advect, after); });
 }
 
 /// L_p = sum_i v_i grad w_ip^T from the grid velocity v (USF before the stress update, MUSL after
