@@ -162,6 +162,9 @@ std::unique_ptr<solver::Simulation<D>> build_simulation(const Scene& s) {
   set.time_step = s.settings.time_step;
   sim->particles.keep_domain = s.shape == ShapeKind::gimp || s.shape == ShapeKind::cpgimp || s.shape == ShapeKind::cpdi;
   seed_particles(s, *sim);
+  // Particles in grid-block order from the start (the run keeps them so, solver::sort_particles).
+  grid::bin_particles(sim->geometry(), sim->particles.position, sim->blocks);
+  sim->particles.permute(sim->blocks.order);
   sim->groups = solver::group_by_material(sim->particles, sim->materials.size());
   sim->walls = [&s](Real t) { return walls_at<D>(s, t); };
   if (!s.loads.empty()) {

@@ -59,7 +59,7 @@ struct Gimp {
 /// weight, the hat function averaged over the particle's domain [x_p - lp, x_p + lp],
 ///   S(d) = [Phi(d + lp) - Phi(d - lp)] / (2 lp),  dS/dd = [N(d + lp) - N(d - lp)] / (2 lp),
 /// Phi the antiderivative of the hat N, written for any lp <= 1 cell, because here the half-length
-/// follows the deformation (lp_a = lp0 |F e_a|, see transfer::particle_stencil), so the particle
+/// follows the deformation (lp_a = lp0 |F e_a|, see transfer::particle_domain), so the particle
 /// domains keep tiling the body as it stretches.
 struct CpGimp {
   static constexpr int width = 4;

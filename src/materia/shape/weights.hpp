@@ -71,23 +71,4 @@ inline void for_each_weight(const Weights<D, S>& wt, Fn&& fn) {
   }
 }
 
-/// Tables for M (x_i - x_p) over the stencil: M (x_i - x_p) = M d0 + sum_a t[a][o_a], with
-/// d0 = x_base - x_p and t[a][o] = h o M e_a, so each node costs D - 1 vector additions.
-template <int D, int W>
-struct AffineTable {
-  Vec<D> base;
-  Vec<D> t[D][W];
-  AffineTable() = default;
-  AffineTable(const Mat<D>& m, const Vec<D>& d0, Real h) : base(m * d0) {
-    for (int a = 0; a < D; ++a)
-      for (int o = 0; o < W; ++o)
-        for (int b = 0; b < D; ++b) t[a][o][b] = h * static_cast<Real>(o) * m(b, a);
-  }
-  Vec<D> at(const std::array<int, D>& o) const {
-    Vec<D> r = base;
-    for (int a = 0; a < D; ++a) r += t[a][o[static_cast<std::size_t>(a)]];
-    return r;
-  }
-};
-
 }  // namespace materia::inline MATERIA_NS::shape
