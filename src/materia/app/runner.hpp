@@ -171,7 +171,10 @@ int run_loop(const scene::Scene& sc, const RunOptions& o) {
     j << "  \"dimension\": " << D << ",\n  \"particles\": " << np << ",\n  \"steps\": " << sim.step
       << ",\n  \"end_time_reached\": " << sim.time << ",\n  \"frames\": " << out.frames()
       << ",\n  \"wall_seconds\": " << wall << ",\n  \"setup_seconds\": " << (t0 - t_setup)
-      << ",\n  \"particle_steps_per_second\": " << rate << ",\n  \"scene\": " << sc.resolved_json << "\n}\n";
+      << ",\n  \"particle_steps_per_second\": " << rate << ",\n  \"kernel_seconds\": {";
+    for (std::size_t k = 0; k < kernel_names.size(); ++k)
+      j << (k ? ", " : "") << "\"" << kernel_names[k] << "\": " << sim.timers.seconds[k];
+    j << "},\n  \"scene\": " << sc.resolved_json << "\n}\n";
     io::write_atomically(out.path() + "/run.json", j.str());
   }
   if (code == 1) {

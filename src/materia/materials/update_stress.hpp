@@ -12,13 +12,13 @@
 namespace materia::inline MATERIA_NS::materials {
 
 /// F = (I + dt L) F and the stress (Cauchy, Pa) of particle i with Model. Precondition:
-/// velocity_gradient holds L for the step.
+/// ParticleSet::gradient(i) holds L for the step.
 template <class Model, int D>
 inline void update_point(const typename Model::Params& params, particles::ParticleSet<D>& p, std::size_t i, Real dt) {
-  p.deformation[i] = (Mat<D>::identity() + dt * p.velocity_gradient[i]) * p.deformation[i];
+  const Mat<D>& L = p.gradient(i);
+  p.deformation[i] = (Mat<D>::identity() + dt * L) * p.deformation[i];
   if constexpr (std::is_same_v<Model, TaitFluid>) TaitFluid::regularize(p.deformation[i]);
-  PointState<D> s{p.deformation[i], p.velocity_gradient[i], p.volume0[i],
-                  p.stress[i],      p.strain_energy[i],     p.dissipated_energy[i]};
+  PointState<D> s{p.deformation[i], L, p.volume0[i], p.stress[i], p.strain_energy[i], p.dissipated_energy[i]};
   Model::update(params, dt, s);
 }
 

@@ -1,6 +1,9 @@
 // Material points as a struct of arrays: one contiguous array per field, reached by name.
 #pragma once
+#include <cstddef>
 #include <cstdint>
+#include <cstring>
+#include <type_traits>
 #include <vector>
 #include "materia/core/types.hpp"
 
@@ -21,7 +24,8 @@ struct ParticleSet {
   std::vector<Vec<D>> position0;          ///< m, X (reference position)
   std::vector<Vec<D>> velocity;           ///< m/s, v
   std::vector<Mat<D>> affine;             ///< 1/s, APIC/MLS affine velocity C_p (zero for PIC/FLIP)
-  std::vector<Mat<D>> velocity_gradient;  ///< 1/s, L = grad v from the grid (last step)
+  std::vector<Mat<D>> velocity_gradient;  ///< 1/s, L = grad v from the grid (last step); empty for MLS
+                                          ///< with USL, whose L is the affine matrix C_p
   std::vector<Mat<D>> deformation;        ///< F, deformation gradient
   std::vector<Mat<D>> stress;             ///< Pa, Cauchy stress sigma (in-plane part in 2D)
   std::vector<Mat<D>> domain0;            ///< m, half-domain vectors r_a^0 as columns (GIMP, CPDI only)
@@ -31,8 +35,12 @@ struct ParticleSet {
 
   /// Whether domain0 is stored (the shapes that read a particle domain: gimp, cpgimp, cpdi).
   bool keep_domain = true;
+  /// Whether velocity_gradient is stored (all but MLS with USL, where L_p = C_p is read from affine).
+  bool keep_velocity_gradient = true;
 
   std::size_t size() const { return id.size(); }
+  /// L_p, the velocity gradient of the step (1/s).
+  const Mat<D>& gradient(std::size_t i) const { return velocity_gradient.empty() ? affine[i] : velocity_gradient[i]; }
   Real volume(std::size_t i) const { return volume0[i] * det(deformation[i]); }
 
   /// Append one particle at rest, unstressed.
@@ -47,7 +55,7 @@ struct ParticleSet {
     position0.push_back(x);
     velocity.push_back(v);
     affine.push_back(Mat<D>{});
-    velocity_gradient.push_back(Mat<D>{});
+    if (keep_velocity_gradient) velocity_gradient.push_back(Mat<D>{});
     deformation.push_back(Mat<D>::identity());
     stress.push_back(Mat<D>{});
     if (keep_domain) domain0.push_back(half_domain);
@@ -55,53 +63,34 @@ struct ParticleSet {
     dissipated_energy.push_back(0);
   }
 
-  /// Bytes held per particle (for the memory estimate), with the optional domain.
+  /// Bytes held per particle (for the memory estimate), without the optional domain and L.
   static constexpr std::size_t bytes_per_particle() {
-    return sizeof(Index) + 2 * sizeof(std::int32_t) + 4 * sizeof(Real) + 3 * sizeof(Vec<D>) + 5 * sizeof(Mat<D>);
+    return sizeof(Index) + 2 * sizeof(std::int32_t) + 4 * sizeof(Real) + 3 * sizeof(Vec<D>) + 3 * sizeof(Mat<D>);
   }
 
-  /// Reorder every array: new particle j is old particle order[j] (a permutation). In place, by
-  /// following the permutation's cycles, so no array is ever held twice.
-  void permute(const std::vector<std::uint32_t>& order) {
+  /// Reorder every array: new particle j is old particle order[j] (a permutation): a parallel
+  /// gather into `scratch`, copied back, one field at a time. The scratch is kept between calls
+  /// (fresh pages are slow to fault in), so at most one field's worth of memory is added.
+  void permute(const std::vector<std::uint32_t>& order, std::vector<std::byte>& scratch) {
     auto apply = [&](auto& v) {
-      if (v.size() != order.size()) return;  // an optional array that is not stored
-      std::vector<bool> done(order.size());
-      for (std::size_t j = 0; j < order.size(); ++j) {
-        if (done[j]) continue;
-        auto first = v[j];
-        std::size_t k = j;
-        while (true) {
-          done[k] = true;
-          const std::size_t next = order[k];
-          if (next == j) break;
-          v[k] = v[next];
-          k = next;
-        }
-        v[k] = first;
-      }
+      using T = typename std::remove_reference_t<decltype(v)>::value_type;
+      static_assert(std::is_trivially_copyable_v<T>);
+      if (v.size() != order.size() || v.empty()) return;  // an optional array that is not stored
+      if (scratch.size() < v.size() * sizeof(T)) scratch.resize(v.size() * sizeof(T));
+      std::byte* out = scratch.data();
+      const auto n = static_cast<std::ptrdiff_t>(v.size());
+#pragma omp parallel for schedule(static)
+      for (std::ptrdiff_t j = 0; j < n; ++j)
+        std::memcpy(out + static_cast<std::size_t>(j) * sizeof(T), &v[order[static_cast<std::size_t>(j)]], sizeof(T));
+      std::memcpy(static_cast<void*>(v.data()), out, v.size() * sizeof(T));
     };
-    // The arrays are independent: permute them concurrently.
-#pragma omp parallel for schedule(dynamic, 1)
-    for (int f = 0; f < 16; ++f) {
-      switch (f) {
-        case 0: apply(id); break;
-        case 1: apply(body); break;
-        case 2: apply(material); break;
-        case 3: apply(mass); break;
-        case 4: apply(volume0); break;
-        case 5: apply(position); break;
-        case 6: apply(position0); break;
-        case 7: apply(velocity); break;
-        case 8: apply(affine); break;
-        case 9: apply(velocity_gradient); break;
-        case 10: apply(deformation); break;
-        case 11: apply(stress); break;
-        case 12: apply(domain0); break;
-        case 13: apply(body_force); break;
-        case 14: apply(strain_energy); break;
-        default: apply(dissipated_energy); break;
-      }
-    }
+    apply(id), apply(body), apply(material), apply(mass), apply(volume0), apply(position), apply(position0);
+    apply(velocity), apply(affine), apply(velocity_gradient), apply(deformation), apply(stress), apply(domain0);
+    apply(body_force), apply(strain_energy), apply(dissipated_energy);
+  }
+  void permute(const std::vector<std::uint32_t>& order) {
+    std::vector<std::byte> scratch;
+    permute(order, scratch);
   }
 };
 

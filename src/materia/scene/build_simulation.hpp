@@ -161,6 +161,8 @@ std::unique_ptr<solver::Simulation<D>> build_simulation(const Scene& s) {
   set.end_time = s.settings.end_time;
   set.time_step = s.settings.time_step;
   sim->particles.keep_domain = s.shape == ShapeKind::gimp || s.shape == ShapeKind::cpgimp || s.shape == ShapeKind::cpdi;
+  sim->particles.keep_velocity_gradient =
+      !(s.settings.transfer == transfer::Transfer::mls && s.settings.scheme == transfer::Scheme::usl);
   seed_particles(s, *sim);
   // Particles in grid-block order from the start (the run keeps them so, solver::sort_particles).
   grid::bin_particles(sim->geometry(), sim->particles.position, sim->blocks);

@@ -1,5 +1,6 @@
 // The state of one run: grid, particles, materials, settings, time, and the energy accounts.
 #pragma once
+#include <cstddef>
 #include <functional>
 #include <string>
 #include <vector>
@@ -25,7 +26,8 @@ struct Simulation {
   grid::ParticleBlocks<D> blocks;  ///< particles binned by grid block at the start of each step
   /// Steps between reorderings of the particle arrays by block (binning itself runs every step).
   long sort_interval = 16;
-  KernelTimers timers;  ///< wall time per kernel of the step
+  KernelTimers timers;                  ///< wall time per kernel of the step
+  std::vector<std::byte> sort_scratch;  ///< kept between reorderings
   std::vector<materials::Material> materials;
   std::vector<materials::MaterialGroup> groups;
   std::vector<std::string> body_names;
@@ -58,7 +60,8 @@ void sort_particles(Simulation<D>& sim) {
   bool sorted = true;
   for (std::size_t j = 0; j < sim.blocks.order.size() && sorted; ++j) sorted = sim.blocks.order[j] == j;
   if (sorted) return;
-  sim.particles.permute(sim.blocks.order);
+  ScopedTimer t(sim.timers, Kernel::reorder);
+  sim.particles.permute(sim.blocks.order, sim.sort_scratch);
   for (std::size_t j = 0; j < sim.blocks.order.size(); ++j) sim.blocks.order[j] = static_cast<std::uint32_t>(j);
   sim.groups = group_by_material(sim.particles, sim.materials.size());
 }

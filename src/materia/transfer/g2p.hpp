@@ -142,10 +142,11 @@ void g2p_velocity_kernel(const grid::Grid<D>& g, const grid::ParticleBlocks<D>& 
     }
     if (advect == Advect::position) {
       p.position[i] += dt * v_pic;
-      if constexpr (mls)
-        p.velocity_gradient[i] = p.affine[i];
-      else
+      if constexpr (mls) {
+        if (!p.velocity_gradient.empty()) p.velocity_gradient[i] = p.affine[i];  // else read from affine
+      } else {
         p.velocity_gradient[i] = grad_v;
+      }
     }
   };
   for_each_particle_sums<D, S, L, moment, !mls>(g, blocks, p, flip, body, after);
