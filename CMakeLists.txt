@@ -41,7 +41,8 @@ string(STRIP "${MATERIA_COMPILER_FLAGS}" MATERIA_COMPILER_FLAGS)
 configure_file(src/materia/build_info.hpp.in ${CMAKE_BINARY_DIR}/generated/materia/build_info.hpp @ONLY)
 
 # The library in double precision (materia_lib) and in single precision (materia_lib_f32, with
-# MATERIA_SINGLE): see src/materia/core/types.hpp. Tests link the double one.
+# MATERIA_SINGLE, and namespace materia renamed materia_f32 so both link into one executable):
+# see src/materia/core/types.hpp. Tests link the double one.
 set(MATERIA_SOURCES
   src/materia/scene/expression.cpp
   src/materia/scene/geometry.cpp
@@ -71,7 +72,7 @@ foreach(lib materia_lib materia_lib_f32)
     target_link_options(${lib} PUBLIC -fsanitize=address,undefined)
   endif()
 endforeach()
-target_compile_definitions(materia_lib_f32 PRIVATE MATERIA_SINGLE)
+target_compile_definitions(materia_lib_f32 PRIVATE MATERIA_SINGLE materia=materia_f32)
 
 
 add_executable(materia src/materia/app/main.cpp)

@@ -112,6 +112,16 @@ def scene_3d(**kw):
     return SCENE_3D.format(**values)
 
 
+def scene_3d_domain(size, cell_size, column_max, ball):
+    """scene_3d in a cubic domain of side `size` (m) and cells `cell_size`, with the column's upper
+    corner at column_max (its lower corner stays at the origin) and the ball given as
+    "center = [...], radius = r"."""
+    return scene_3d().replace("size = [1.0, 1.0, 1.0]", "size = [%r, %r, %r]" % (size, size, size)).replace(
+        "cell_size = 0.1", "cell_size = %r" % cell_size).replace(
+        "max = [0.4, 0.4, 0.5]", "max = [%r, %r, %r]" % (column_max, column_max, column_max)).replace(
+        "center = [0.7, 0.6, 0.4], radius = 0.15", ball)
+
+
 class Failure(Exception):
     pass
 
@@ -292,10 +302,7 @@ def case_threads_single(tmp):
 def case_sparse_domain(tmp):
     # A small block in a domain of 1000^3 cells: the sparse grid stores only the blocks near the
     # particles, so the run starts at once and its memory follows the particles.
-    text = scene_3d().replace("size = [1.0, 1.0, 1.0]", "size = [10.0, 10.0, 10.0]").replace(
-        "cell_size = 0.1", "cell_size = 0.01")
-    text = text.replace("max = [0.4, 0.4, 0.5]", "max = [0.1, 0.1, 0.1]").replace(
-        "center = [0.7, 0.6, 0.4], radius = 0.15", "center = [5.0, 5.0, 5.0], radius = 0.05")
+    text = scene_3d_domain(10.0, 0.01, 0.1, "center = [5.0, 5.0, 5.0], radius = 0.05")
     scene = write(os.path.join(tmp, "scene.toml"), text)
     out = os.path.join(tmp, "out")
     start = time.time()
@@ -415,10 +422,7 @@ def case_check(tmp):
 
 
 def case_grid_too_large(tmp):
-    text = scene_3d().replace("size = [1.0, 1.0, 1.0]", "size = [1.0e5, 1.0e5, 1.0e5]").replace(
-        "cell_size = 0.1", "cell_size = 1.0")
-    text = text.replace("max = [0.4, 0.4, 0.5]", "max = [2.0, 2.0, 2.0]").replace(
-        "center = [0.7, 0.6, 0.4], radius = 0.15", "center = [5.0, 5.0, 5.0], radius = 1.5")
+    text = scene_3d_domain(1.0e5, 1.0, 2.0, "center = [5.0, 5.0, 5.0], radius = 1.5")
     scene = write(os.path.join(tmp, "scene.toml"), text)
     out = os.path.join(tmp, "out")
     start = time.time()

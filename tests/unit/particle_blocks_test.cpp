@@ -139,7 +139,8 @@ TEST(ParticleSet, PermuteMovesWholeParticles) {
   }
   std::vector<std::uint32_t> order(n);
   for (std::size_t j = 0; j < n; ++j) order[j] = static_cast<std::uint32_t>((j * 101) % n);  // 101 is prime to 257
-  p.permute(order);
+  std::vector<std::byte> scratch;
+  p.permute(order, scratch);
   for (std::size_t j = 0; j < n; ++j) {
     const Real r = static_cast<Real>(order[j]);
     ASSERT_EQ(p.id[j], static_cast<Index>(order[j]));

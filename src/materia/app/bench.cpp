@@ -1,7 +1,6 @@
 // `materia bench`: the benchmark decks (shared calibration deck, dam break, size sweep), each
 // built as a scene, stepped without output, and reported in particle-steps per second.
 #include "materia/app/bench.hpp"
-#include "materia/core/types.hpp"
 
 #include <omp.h>
 #include <unistd.h>
@@ -18,7 +17,7 @@
 #include "materia/scene/scene.hpp"
 #include "materia/scene/suggest.hpp"
 
-namespace materia::inline MATERIA_NS::app {
+namespace materia::app {
 
 namespace {
 
@@ -172,4 +171,4 @@ int bench(const BenchOptions& o) {
   return 0;
 }
 
-}  // namespace materia::inline MATERIA_NS::app
+}  // namespace materia::app

@@ -1,9 +1,8 @@
 // `materia bench`: throughput of the engine on fixed decks, in particle-steps per second.
 #pragma once
 #include <string>
-#include "materia/core/types.hpp"
 
-namespace materia::inline MATERIA_NS::app {
+namespace materia::app {
 
 struct BenchOptions {
   std::string case_name;  ///< empty: every case
@@ -17,14 +16,14 @@ struct BenchOptions {
 /// Runs the benchmark cases; returns the exit code.
 int bench(const BenchOptions& o);
 
-}  // namespace materia::inline MATERIA_NS::app
+}  // namespace materia::app
 
-namespace materia::inline MATERIA_NS::scene {
+namespace materia::scene {
 struct Scene;
 }
 
-namespace materia::inline MATERIA_NS::app {
+namespace materia::app {
 struct BenchResult;
 BenchResult bench_scene_2d(const scene::Scene& s, long steps);
 BenchResult bench_scene_3d(const scene::Scene& s, long steps);
-}  // namespace materia::inline MATERIA_NS::app
+}  // namespace materia::app

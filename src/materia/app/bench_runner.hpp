@@ -1,7 +1,6 @@
 // The timed stepping loop of `materia bench` for one dimension: no output, one JSON result.
 #pragma once
 #include <sys/resource.h>
-#include "materia/core/types.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -9,7 +8,7 @@
 
 #include "materia/app/runner.hpp"
 
-namespace materia::inline MATERIA_NS::app {
+namespace materia::app {
 
 /// What one benchmark run measured.
 struct BenchResult {
@@ -59,4 +58,4 @@ BenchResult bench_dimension(const scene::Scene& sc, long steps) {
   return with_shape(sc.shape, [&]<class S>() { return bench_loop<D, S>(sc, steps); });
 }
 
-}  // namespace materia::inline MATERIA_NS::app
+}  // namespace materia::app

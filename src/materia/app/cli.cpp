@@ -1,7 +1,6 @@
 // The `materia` command line: run, check, list, bench, --version. Compiled in both precisions; the
 // double build hands a single-precision scene or benchmark to the single build (core/types.hpp).
 #include <omp.h>
-#include "materia/core/types.hpp"
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -47,14 +46,14 @@ std::string default_output(const std::string& scene) {
 
 }  // namespace
 
-namespace materia::inline MATERIA_NS::app {
+namespace materia::app {
 
 /// The other precision's command line, for a scene or benchmark that asks for it.
 inline int other_precision(int argc, char** argv) {
 #ifdef MATERIA_SINGLE
-  return f64::app::cli_main(argc, argv);
+  return materia_cli_double(argc, argv);
 #else
-  return f32::app::cli_main(argc, argv);
+  return materia_cli_single(argc, argv);
 #endif
 }
 
@@ -150,4 +149,14 @@ int cli_main(int argc, char** argv) {
   }
 }
 
-}  // namespace materia::inline MATERIA_NS::app
+}  // namespace materia::app
+
+#ifdef MATERIA_SINGLE
+int materia_cli_single(int argc, char** argv) {
+  return materia::app::cli_main(argc, argv);
+}
+#else
+int materia_cli_double(int argc, char** argv) {
+  return materia::app::cli_main(argc, argv);
+}
+#endif

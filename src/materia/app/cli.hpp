@@ -1,10 +1,6 @@
-// The command line of each precision's build (app/cli.cpp): main() calls the double one.
+// The command line of each precision's build (app/cli.cpp), as plain functions outside the
+// namespace, so that each build can call the other: main() calls the double one.
 #pragma once
-#include "materia/core/types.hpp"
 
-namespace materia::f64::app {
-int cli_main(int argc, char** argv);
-}
-namespace materia::f32::app {
-int cli_main(int argc, char** argv);
-}
+int materia_cli_double(int argc, char** argv);
+int materia_cli_single(int argc, char** argv);

@@ -1,6 +1,5 @@
 // Signals, clocks and build facts.
 #include "materia/app/console.hpp"
-#include "materia/core/types.hpp"
 
 #include <chrono>
 #include <csignal>
@@ -8,7 +7,7 @@
 
 #include "materia/build_info.hpp"
 
-namespace materia::inline MATERIA_NS::app {
+namespace materia::app {
 
 std::atomic<int> stop_signal{0};
 
@@ -53,4 +52,4 @@ std::string compiler_flags() {
   return MATERIA_COMPILER_FLAGS;
 }
 
-}  // namespace materia::inline MATERIA_NS::app
+}  // namespace materia::app

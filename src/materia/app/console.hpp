@@ -2,9 +2,8 @@
 #pragma once
 #include <atomic>
 #include <string>
-#include "materia/core/types.hpp"
 
-namespace materia::inline MATERIA_NS::app {
+namespace materia::app {
 
 /// Set by SIGINT / SIGTERM: the run stops at the end of the current step.
 extern std::atomic<int> stop_signal;
@@ -22,4 +21,4 @@ std::string git_commit();
 std::string build_type();
 std::string compiler_flags();
 
-}  // namespace materia::inline MATERIA_NS::app
+}  // namespace materia::app

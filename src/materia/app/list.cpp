@@ -1,6 +1,5 @@
 // The catalogue printed by `materia list`. Keep it in agreement with docs/scene.md.
 #include "materia/app/list.hpp"
-#include "materia/core/types.hpp"
 
 #include <cstdio>
 
@@ -8,7 +7,7 @@
 #include "materia/scene/scene.hpp"
 #include "materia/scene/suggest.hpp"
 
-namespace materia::inline MATERIA_NS::app {
+namespace materia::app {
 
 const std::vector<std::string>& list_topics() {
   static const std::vector<std::string> t = {"materials",  "shapes",     "transfers", "schemes",
@@ -79,4 +78,4 @@ int list(const std::string& topic) {
   return 0;
 }
 
-}  // namespace materia::inline MATERIA_NS::app
+}  // namespace materia::app

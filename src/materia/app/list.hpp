@@ -2,13 +2,12 @@
 #pragma once
 #include <string>
 #include <vector>
-#include "materia/core/types.hpp"
 
-namespace materia::inline MATERIA_NS::app {
+namespace materia::app {
 
 /// Topics `materia list` knows.
 const std::vector<std::string>& list_topics();
 /// Print one topic to stdout; returns 2 for an unknown topic.
 int list(const std::string& topic);
 
-}  // namespace materia::inline MATERIA_NS::app
+}  // namespace materia::app

@@ -3,5 +3,5 @@
 #include "materia/app/cli.hpp"
 
 int main(int argc, char** argv) {
-  return materia::f64::app::cli_main(argc, argv);
+  return materia_cli_double(argc, argv);
 }

@@ -1,6 +1,5 @@
 // Memory estimate from the scene.
 #include "materia/app/memory.hpp"
-#include "materia/core/types.hpp"
 
 #include <unistd.h>
 
@@ -12,7 +11,7 @@
 #include "materia/particles/particle_set.hpp"
 #include "materia/scene/scene.hpp"
 
-namespace materia::inline MATERIA_NS::app {
+namespace materia::app {
 
 MemoryEstimate estimate_memory(const scene::Scene& s) {
   const int D = s.dimension;
@@ -79,4 +78,4 @@ void check_memory(const scene::Scene& s) {
   }
 }
 
-}  // namespace materia::inline MATERIA_NS::app
+}  // namespace materia::app

@@ -1,13 +1,12 @@
 // Memory estimate of a scene before anything is allocated ("grid too large for memory" is bad input).
 #pragma once
 #include <cstddef>
-#include "materia/core/types.hpp"
 
-namespace materia::inline MATERIA_NS::scene {
+namespace materia::scene {
 struct Scene;
 }
 
-namespace materia::inline MATERIA_NS::app {
+namespace materia::app {
 
 struct MemoryEstimate {
   double grid = 0;       ///< bytes of node fields (ghost layers included)
@@ -20,4 +19,4 @@ MemoryEstimate estimate_memory(const scene::Scene& s);
 /// Throws InputError when the estimate exceeds 80% of the machine's physical memory.
 void check_memory(const scene::Scene& s);
 
-}  // namespace materia::inline MATERIA_NS::app
+}  // namespace materia::app

@@ -2,9 +2,8 @@
 #pragma once
 #include <string>
 #include <vector>
-#include "materia/core/types.hpp"
 
-namespace materia::inline MATERIA_NS::app {
+namespace materia::app {
 
 struct RunOptions {
   std::string scene;
@@ -17,13 +16,13 @@ struct RunOptions {
   std::string command_line;  ///< for run.json and log.txt
 };
 
-}  // namespace materia::inline MATERIA_NS::app
+}  // namespace materia::app
 
-namespace materia::inline MATERIA_NS::scene {
+namespace materia::scene {
 struct Scene;
 }
 
-namespace materia::inline MATERIA_NS::app {
+namespace materia::app {
 /// Runs a loaded scene (per dimension: app/run_1d.cpp, run_2d.cpp, run_3d.cpp). Returns the exit code.
 int run_scene_1d(const scene::Scene& s, const RunOptions& o);
 int run_scene_2d(const scene::Scene& s, const RunOptions& o);
@@ -32,4 +31,4 @@ int run_scene_3d(const scene::Scene& s, const RunOptions& o);
 int check_scene_1d(const scene::Scene& s);
 int check_scene_2d(const scene::Scene& s);
 int check_scene_3d(const scene::Scene& s);
-}  // namespace materia::inline MATERIA_NS::app
+}  // namespace materia::app

@@ -1,8 +1,7 @@
 // The run loop and check report instantiated for 1D, every shape function.
 #include "materia/app/runner.hpp"
-#include "materia/core/types.hpp"
 
-namespace materia::inline MATERIA_NS::app {
+namespace materia::app {
 
 int run_scene_1d(const scene::Scene& s, const RunOptions& o) {
   return run_dimension<1>(s, o);
@@ -11,4 +10,4 @@ int check_scene_1d(const scene::Scene& s) {
   return check_dimension<1>(s);
 }
 
-}  // namespace materia::inline MATERIA_NS::app
+}  // namespace materia::app

@@ -2,9 +2,8 @@
 #include "materia/app/bench.hpp"
 #include "materia/app/bench_runner.hpp"
 #include "materia/app/runner.hpp"
-#include "materia/core/types.hpp"
 
-namespace materia::inline MATERIA_NS::app {
+namespace materia::app {
 
 int run_scene_2d(const scene::Scene& s, const RunOptions& o) {
   return run_dimension<2>(s, o);
@@ -17,4 +16,4 @@ BenchResult bench_scene_2d(const scene::Scene& s, long steps) {
   return bench_dimension<2>(s, steps);
 }
 
-}  // namespace materia::inline MATERIA_NS::app
+}  // namespace materia::app

@@ -3,7 +3,6 @@
 #pragma once
 #include <omp.h>
 #include <unistd.h>
-#include "materia/core/types.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -22,7 +21,7 @@
 #include "materia/solver/diagnostics.hpp"
 #include "materia/solver/step.hpp"
 
-namespace materia::inline MATERIA_NS::app {
+namespace materia::app {
 
 /// Call f.template operator()<S>() with the shape type of `kind`.
 template <class F>
@@ -232,4 +231,4 @@ int check_dimension(const scene::Scene& sc) {
   return 0;
 }
 
-}  // namespace materia::inline MATERIA_NS::app
+}  // namespace materia::app

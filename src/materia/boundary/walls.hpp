@@ -2,11 +2,10 @@
 #pragma once
 #include <array>
 #include <vector>
-#include "materia/core/types.hpp"
 
 #include "materia/grid/grid.hpp"
 
-namespace materia::inline MATERIA_NS::boundary {
+namespace materia::boundary {
 
 /// Condition on one face of the grid.
 enum class WallKind {
@@ -165,4 +164,4 @@ void fold_ghost_forces(const Walls<D>& walls, const grid::Grid<D>& g, std::vecto
   });
 }
 
-}  // namespace materia::inline MATERIA_NS::boundary
+}  // namespace materia::boundary

@@ -2,9 +2,8 @@
 #pragma once
 #include <stdexcept>
 #include <string>
-#include "materia/core/types.hpp"
 
-namespace materia::inline MATERIA_NS {
+namespace materia {
 
 /// Bad input: a malformed scene, an unknown key, a bad command line. Exit code 2, no output.
 class InputError : public std::runtime_error {
@@ -19,4 +18,4 @@ class RunError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-}  // namespace materia::inline MATERIA_NS
+}  // namespace materia

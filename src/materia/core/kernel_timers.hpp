@@ -4,9 +4,8 @@
 #pragma once
 #include <array>
 #include <chrono>
-#include "materia/core/types.hpp"
 
-namespace materia::inline MATERIA_NS {
+namespace materia {
 
 /// The kernels the step is timed by.
 enum class Kernel { sort, reorder, activate, p2g, grid, g2p, stress, check, time_step, count };
@@ -17,11 +16,6 @@ inline constexpr std::array<const char*, static_cast<std::size_t>(Kernel::count)
 /// Seconds spent in each kernel so far.
 struct KernelTimers {
   std::array<double, static_cast<std::size_t>(Kernel::count)> seconds{};
-  double total() const {
-    double t = 0;
-    for (double s : seconds) t += s;
-    return t;
-  }
 };
 
 /// Adds the lifetime of the scope to one kernel's account.
@@ -41,4 +35,4 @@ class ScopedTimer {
   std::chrono::steady_clock::time_point start_;
 };
 
-}  // namespace materia::inline MATERIA_NS
+}  // namespace materia

@@ -5,7 +5,7 @@
 
 #include "materia/core/types.hpp"
 
-namespace materia::inline MATERIA_NS {
+namespace materia {
 
 /// Column vector of D components.
 template <int D>
@@ -192,4 +192,4 @@ constexpr Mat<D> inverse(const Mat<D>& a) {
   return r;
 }
 
-}  // namespace materia::inline MATERIA_NS
+}  // namespace materia

@@ -5,11 +5,10 @@
 #include <algorithm>
 #include <cstdint>
 #include <vector>
-#include "materia/core/types.hpp"
 
 #include "materia/grid/grid_geometry.hpp"
 
-namespace materia::inline MATERIA_NS::grid {
+namespace materia::grid {
 
 constexpr int ipow_int(int b, int e) {
   return e == 0 ? 1 : b * ipow_int(b, e - 1);
@@ -134,4 +133,4 @@ struct Grid {
   }
 };
 
-}  // namespace materia::inline MATERIA_NS::grid
+}  // namespace materia::grid

@@ -2,11 +2,10 @@
 #pragma once
 #include <array>
 #include <cmath>
-#include "materia/core/types.hpp"
 
 #include "materia/core/vec.hpp"
 
-namespace materia::inline MATERIA_NS::grid {
+namespace materia::grid {
 
 /// Ghost node layers outside each face: they give B-spline, GIMP and CPDI stencils full support
 /// next to the boundary; boundary conditions set them by reflection (see boundary/walls.hpp).
@@ -62,4 +61,4 @@ struct GridGeometry {
   }
 };
 
-}  // namespace materia::inline MATERIA_NS::grid
+}  // namespace materia::grid

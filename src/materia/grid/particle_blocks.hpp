@@ -7,12 +7,11 @@
 #include <cmath>
 #include <cstdint>
 #include <vector>
-#include "materia/core/types.hpp"
 
 #include "materia/core/error.hpp"
 #include "materia/grid/grid.hpp"
 
-namespace materia::inline MATERIA_NS::grid {
+namespace materia::grid {
 
 /// Particle indices grouped by the block of B^D cells (B = 8) that holds them, ascending within a
 /// block; the non-empty blocks ("bins") in ascending block order; and the bins of each of the 2^D
@@ -196,4 +195,4 @@ std::size_t for_each_bin(const ParticleBlocks<D>& b, Fn&& fn) {
   return failed;
 }
 
-}  // namespace materia::inline MATERIA_NS::grid
+}  // namespace materia::grid

@@ -1,6 +1,5 @@
 // Atomic writes and base64.
 #include "materia/io/files.hpp"
-#include "materia/core/types.hpp"
 
 #include <cstdio>
 #include <filesystem>
@@ -8,7 +7,7 @@
 
 #include "materia/core/error.hpp"
 
-namespace materia::inline MATERIA_NS::io {
+namespace materia::io {
 
 void write_atomically(const std::string& path, const std::string& content) {
   const std::string tmp = path + ".tmp";
@@ -47,4 +46,4 @@ std::string base64(const std::uint8_t* data, std::size_t size) {
   return out;
 }
 
-}  // namespace materia::inline MATERIA_NS::io
+}  // namespace materia::io

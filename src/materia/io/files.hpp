@@ -4,9 +4,8 @@
 #include <cstdint>
 #include <string>
 #include <vector>
-#include "materia/core/types.hpp"
 
-namespace materia::inline MATERIA_NS::io {
+namespace materia::io {
 
 /// Write `content` to `path` atomically: a reader sees the old file or the whole new one.
 void write_atomically(const std::string& path, const std::string& content);
@@ -24,4 +23,4 @@ std::string vtk_binary(const std::vector<T>& values) {
   return base64(buf.data(), buf.size());
 }
 
-}  // namespace materia::inline MATERIA_NS::io
+}  // namespace materia::io

@@ -1,6 +1,5 @@
 // Output directory management.
 #include "materia/io/output_directory.hpp"
-#include "materia/core/types.hpp"
 
 #include <filesystem>
 #include <sstream>
@@ -8,7 +7,7 @@
 #include "materia/core/error.hpp"
 #include "materia/io/files.hpp"
 
-namespace materia::inline MATERIA_NS::io {
+namespace materia::io {
 
 namespace fs = std::filesystem;
 
@@ -90,4 +89,4 @@ void OutputDirectory::log(const std::string& line) {
   if (std::fflush(log_) != 0 || std::ferror(log_)) throw RunError("cannot write " + dir_ + "/log.txt (disk full?)");
 }
 
-}  // namespace materia::inline MATERIA_NS::io
+}  // namespace materia::io

@@ -3,11 +3,10 @@
 #include <cstdio>
 #include <string>
 #include <vector>
-#include "materia/core/types.hpp"
 
 #include "materia/solver/diagnostics.hpp"
 
-namespace materia::inline MATERIA_NS::io {
+namespace materia::io {
 
 /// Owns the files of one run. Every file is complete at any moment: frames and the .pvd are written
 /// atomically, energy.csv and log.txt are appended a whole line at a time and flushed.
@@ -41,4 +40,4 @@ class OutputDirectory {
 /// Throws InputError otherwise.
 void check_output_directory(const std::string& dir, OutputDirectory::Existing existing);
 
-}  // namespace materia::inline MATERIA_NS::io
+}  // namespace materia::io

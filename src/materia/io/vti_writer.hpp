@@ -3,12 +3,11 @@
 #include <sstream>
 #include <string>
 #include <vector>
-#include "materia/core/types.hpp"
 
 #include "materia/grid/grid.hpp"
 #include "materia/io/files.hpp"
 
-namespace materia::inline MATERIA_NS::io {
+namespace materia::io {
 
 /// Node mass (kg), velocity after the last grid update (m/s) and force (N) on nodes 0..cells, as a
 /// dense image: nodes of blocks the sparse grid did not store are written as empty (zero).
@@ -51,4 +50,4 @@ std::string grid_vti(const grid::Grid<D>& g) {
   return s.str();
 }
 
-}  // namespace materia::inline MATERIA_NS::io
+}  // namespace materia::io

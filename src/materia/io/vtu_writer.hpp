@@ -6,12 +6,11 @@
 #include <string>
 #include <type_traits>
 #include <vector>
-#include "materia/core/types.hpp"
 
 #include "materia/io/files.hpp"
 #include "materia/particles/particle_set.hpp"
 
-namespace materia::inline MATERIA_NS::io {
+namespace materia::io {
 
 namespace detail {
 template <class T>
@@ -137,4 +136,4 @@ std::string particles_vtu(const particles::ParticleSet<D>& p, const std::set<std
   return s.str();
 }
 
-}  // namespace materia::inline MATERIA_NS::io
+}  // namespace materia::io

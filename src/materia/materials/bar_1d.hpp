@@ -1,11 +1,10 @@
 // Two one-dimensional benchmark materials for which bar problems have closed-form solutions.
 #pragma once
 #include <cmath>
-#include "materia/core/types.hpp"
 
 #include "materia/materials/point_state.hpp"
 
-namespace materia::inline MATERIA_NS::materials {
+namespace materia::materials {
 
 /// 1D material linear in F: first Piola stress P = E (F - 1), W = E/2 (F - 1)^2. The wave
 /// equation is then linear in the displacement, so the bar solutions of VERIFICATION.md V1/V3
@@ -55,4 +54,4 @@ struct Hencky1D {
   }
 };
 
-}  // namespace materia::inline MATERIA_NS::materials
+}  // namespace materia::materials

@@ -1,11 +1,10 @@
 // Small-strain isotropic linear elasticity with the objective Jaumann stress rate.
 #pragma once
 #include <cmath>
-#include "materia/core/types.hpp"
 
 #include "materia/materials/point_state.hpp"
 
-namespace materia::inline MATERIA_NS::materials {
+namespace materia::materials {
 
 /// Hypoelastic linear elastic solid:
 ///   d(sigma)/dt = lambda tr(D) I + 2 mu D + W sigma - sigma W   (Jaumann rate, e.g. Belytschko et al.
@@ -39,4 +38,4 @@ struct LinearElastic {
   }
 };
 
-}  // namespace materia::inline MATERIA_NS::materials
+}  // namespace materia::materials

@@ -4,14 +4,13 @@
 #include <string>
 #include <variant>
 #include <vector>
-#include "materia/core/types.hpp"
 
 #include "materia/materials/bar_1d.hpp"
 #include "materia/materials/linear_elastic.hpp"
 #include "materia/materials/neo_hookean.hpp"
 #include "materia/materials/tait_fluid.hpp"
 
-namespace materia::inline MATERIA_NS::materials {
+namespace materia::materials {
 
 /// Parameters of one material, tagged by its model.
 using ModelParams =
@@ -59,4 +58,4 @@ struct MaterialGroup {
 template <class Model>
 inline constexpr bool is_one_dimensional = std::is_same_v<Model, LinearInF> || std::is_same_v<Model, Hencky1D>;
 
-}  // namespace materia::inline MATERIA_NS::materials
+}  // namespace materia::materials

@@ -2,11 +2,10 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
-#include "materia/core/types.hpp"
 
 #include "materia/materials/point_state.hpp"
 
-namespace materia::inline MATERIA_NS::materials {
+namespace materia::materials {
 
 /// Compressible neo-Hookean solid (Bonet & Wood 2008, eq. 6.28):
 ///   W = mu/2 (tr(F^T F) - 3) - mu ln J + lambda/2 (ln J)^2
@@ -64,4 +63,4 @@ struct NeoHookean {
   }
 };
 
-}  // namespace materia::inline MATERIA_NS::materials
+}  // namespace materia::materials

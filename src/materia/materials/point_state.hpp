@@ -1,9 +1,8 @@
 // The per-particle state a material model reads and writes in its stress update.
 #pragma once
-#include "materia/core/types.hpp"
 #include "materia/core/vec.hpp"
 
-namespace materia::inline MATERIA_NS::materials {
+namespace materia::materials {
 
 /// Borrowed view of one particle's material state for the stress update.
 template <int D>
@@ -16,4 +15,4 @@ struct PointState {
   Real& dissipated_energy;  ///< J, accumulated dissipation of the particle
 };
 
-}  // namespace materia::inline MATERIA_NS::materials
+}  // namespace materia::materials

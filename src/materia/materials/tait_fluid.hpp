@@ -3,11 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include "materia/core/types.hpp"
 
 #include "materia/materials/point_state.hpp"
 
-namespace materia::inline MATERIA_NS::materials {
+namespace materia::materials {
 
 /// Weakly compressible fluid (Monaghan 1994; Becker & Teschner 2007):
 ///   p = (K / gamma) [(rho / rho0)^gamma - 1],  rho / rho0 = 1 / J
@@ -74,4 +73,4 @@ struct TaitFluid {
   }
 };
 
-}  // namespace materia::inline MATERIA_NS::materials
+}  // namespace materia::materials

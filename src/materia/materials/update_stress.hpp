@@ -4,12 +4,11 @@
 #include <cmath>
 #include <limits>
 #include <type_traits>
-#include "materia/core/types.hpp"
 
 #include "materia/materials/material.hpp"
 #include "materia/particles/particle_set.hpp"
 
-namespace materia::inline MATERIA_NS::materials {
+namespace materia::materials {
 
 /// F = (I + dt L) F and the stress (Cauchy, Pa) of particle i with Model. Precondition:
 /// ParticleSet::gradient(i) holds L for the step.
@@ -103,4 +102,4 @@ Real max_wave_speed(const std::vector<Material>& materials, const std::vector<Ma
   return fastest_particle(materials, groups, p).speed;
 }
 
-}  // namespace materia::inline MATERIA_NS::materials
+}  // namespace materia::materials

@@ -5,11 +5,10 @@
 #include <cstring>
 #include <type_traits>
 #include <vector>
-#include "materia/core/types.hpp"
 
 #include "materia/core/vec.hpp"
 
-namespace materia::inline MATERIA_NS::particles {
+namespace materia::particles {
 
 /// All particles of a run. Every array has size(); fields are in SI units, current configuration
 /// unless named otherwise.
@@ -88,10 +87,6 @@ struct ParticleSet {
     apply(velocity), apply(affine), apply(velocity_gradient), apply(deformation), apply(stress), apply(domain0);
     apply(body_force), apply(strain_energy), apply(dissipated_energy);
   }
-  void permute(const std::vector<std::uint32_t>& order) {
-    std::vector<std::byte> scratch;
-    permute(order, scratch);
-  }
 };
 
-}  // namespace materia::inline MATERIA_NS::particles
+}  // namespace materia::particles

@@ -3,14 +3,13 @@
 #include <cmath>
 #include <memory>
 #include <string>
-#include "materia/core/types.hpp"
 
 #include "materia/core/error.hpp"
 #include "materia/scene/scene.hpp"
 #include "materia/solver/checks.hpp"
 #include "materia/solver/simulation.hpp"
 
-namespace materia::inline MATERIA_NS::scene {
+namespace materia::scene {
 
 /// Grid geometry of the scene in dimension D.
 template <int D>
@@ -164,10 +163,9 @@ std::unique_ptr<solver::Simulation<D>> build_simulation(const Scene& s) {
   sim->particles.keep_velocity_gradient =
       !(s.settings.transfer == transfer::Transfer::mls && s.settings.scheme == transfer::Scheme::usl);
   seed_particles(s, *sim);
-  // Particles in grid-block order from the start (the run keeps them so, solver::sort_particles).
-  grid::bin_particles(sim->geometry(), sim->particles.position, sim->blocks);
-  sim->particles.permute(sim->blocks.order);
   sim->groups = solver::group_by_material(sim->particles, sim->materials.size());
+  solver::sort_particles(*sim);  // in grid-block order from the start (step 0 reorders)
+  sim->timers = KernelTimers{};  // the timers count the steps only
   sim->walls = [&s](Real t) { return walls_at<D>(s, t); };
   if (!s.loads.empty()) {
     sim->loads = [&s](Real t, particles::ParticleSet<D>& p) {
@@ -189,4 +187,4 @@ std::unique_ptr<solver::Simulation<D>> build_simulation(const Scene& s) {
   return sim;
 }
 
-}  // namespace materia::inline MATERIA_NS::scene
+}  // namespace materia::scene

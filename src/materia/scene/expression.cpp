@@ -1,12 +1,11 @@
 // muParser-backed scene expressions.
 #include "materia/scene/expression.hpp"
-#include "materia/core/types.hpp"
 
 #include <muParser.h>
 
 #include "materia/core/error.hpp"
 
-namespace materia::inline MATERIA_NS::scene {
+namespace materia::scene {
 
 Expression::Expression(Real value) : source_(std::to_string(value)), constant_(value) {}
 
@@ -78,4 +77,4 @@ Real Expression::eval(const ExprVars& v) const {
   return static_cast<Real>(parser_->Eval());
 }
 
-}  // namespace materia::inline MATERIA_NS::scene
+}  // namespace materia::scene

@@ -10,7 +10,7 @@ namespace mu {
 class Parser;
 }
 
-namespace materia::inline MATERIA_NS::scene {
+namespace materia::scene {
 
 /// Values of the variables an expression may read: x y z (current position, m), X Y Z (initial
 /// position, m), t (time, s). Always double (muParser's value type), in either precision's build.
@@ -51,4 +51,4 @@ class Expression {
   std::unique_ptr<mu::Parser> parser_;
 };
 
-}  // namespace materia::inline MATERIA_NS::scene
+}  // namespace materia::scene

@@ -1,11 +1,10 @@
 // Point-in-geometry tests and bounding boxes.
 #include "materia/scene/geometry.hpp"
-#include "materia/core/types.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace materia::inline MATERIA_NS::scene {
+namespace materia::scene {
 
 bool Geometry::contains(const Real* x, int dim) const {
   switch (kind) {
@@ -91,4 +90,4 @@ void Geometry::bounds(int dim, std::vector<Real>& lo, std::vector<Real>& hi) con
   }
 }
 
-}  // namespace materia::inline MATERIA_NS::scene
+}  // namespace materia::scene

@@ -5,7 +5,7 @@
 
 #include "materia/core/types.hpp"
 
-namespace materia::inline MATERIA_NS::scene {
+namespace materia::scene {
 
 /// A geometry tree. Coordinates have one component per dimension (m).
 struct Geometry {
@@ -28,4 +28,4 @@ struct Geometry {
   void bounds(int dim, std::vector<Real>& lo, std::vector<Real>& hi) const;
 };
 
-}  // namespace materia::inline MATERIA_NS::scene
+}  // namespace materia::scene

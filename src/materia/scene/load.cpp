@@ -4,7 +4,6 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include "materia/core/types.hpp"
 
 #include "materia/core/error.hpp"
 #include "materia/scene/material_catalog.hpp"
@@ -13,7 +12,7 @@
 #include "materia/scene/scene.hpp"
 #include "materia/scene/suggest.hpp"
 
-namespace materia::inline MATERIA_NS::scene {
+namespace materia::scene {
 
 const char* shape_name(ShapeKind s) {
   switch (s) {
@@ -411,4 +410,4 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   return s;
 }
 
-}  // namespace materia::inline MATERIA_NS::scene
+}  // namespace materia::scene

@@ -1,13 +1,12 @@
 // Material catalog and [[material]] parsing.
 #include "materia/scene/material_catalog.hpp"
-#include "materia/core/types.hpp"
 
 #include <algorithm>
 
 #include "materia/core/error.hpp"
 #include "materia/scene/suggest.hpp"
 
-namespace materia::inline MATERIA_NS::scene {
+namespace materia::scene {
 
 namespace {
 const std::vector<ParamInfo> elastic_params = {
@@ -127,4 +126,4 @@ materials::Material parse_material(toml::table& t, const std::string& file, int 
   return m;
 }
 
-}  // namespace materia::inline MATERIA_NS::scene
+}  // namespace materia::scene

@@ -3,12 +3,11 @@
 #pragma once
 #include <string>
 #include <vector>
-#include "materia/core/types.hpp"
 
 #include "materia/materials/material.hpp"
 #include "materia/scene/reader.hpp"
 
-namespace materia::inline MATERIA_NS::scene {
+namespace materia::scene {
 
 struct ParamInfo {
   std::string key, unit, meaning, default_value;  ///< default_value "" = required (or one of a set)
@@ -25,4 +24,4 @@ const std::vector<ModelInfo>& material_catalog();
 /// Parse one [[material]] table (its name already read) for a scene of dimension dim.
 materials::Material parse_material(toml::table& t, const std::string& file, int dim);
 
-}  // namespace materia::inline MATERIA_NS::scene
+}  // namespace materia::scene

@@ -1,6 +1,5 @@
 // Dotted-path overrides of a parsed scene.
 #include "materia/scene/overrides.hpp"
-#include "materia/core/types.hpp"
 
 #include <sstream>
 #include <vector>
@@ -8,7 +7,7 @@
 #include "materia/core/error.hpp"
 #include "materia/scene/suggest.hpp"
 
-namespace materia::inline MATERIA_NS::scene {
+namespace materia::scene {
 
 namespace {
 std::vector<std::string> split(const std::string& s, char sep) {
@@ -70,4 +69,4 @@ void apply_override(toml::table& root, const std::string& assignment) {
   v.node()->visit([&](auto& x) { t->insert_or_assign(path.back(), x); });
 }
 
-}  // namespace materia::inline MATERIA_NS::scene
+}  // namespace materia::scene

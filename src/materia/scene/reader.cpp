@@ -1,6 +1,5 @@
 // Located, typed reading of TOML tables.
 #include "materia/scene/reader.hpp"
-#include "materia/core/types.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +7,7 @@
 #include "materia/core/error.hpp"
 #include "materia/scene/suggest.hpp"
 
-namespace materia::inline MATERIA_NS::scene {
+namespace materia::scene {
 
 TableReader::TableReader(toml::table& table, std::string file, std::string context, std::vector<std::string> valid)
     : table_(table), file_(std::move(file)), context_(std::move(context)) {
@@ -155,4 +154,4 @@ void TableReader::non_negative(const std::string& key, Real v) const {
   if (!(v >= 0)) fail(key, "must be zero or positive (got " + std::to_string(v) + ")");
 }
 
-}  // namespace materia::inline MATERIA_NS::scene
+}  // namespace materia::scene

@@ -10,7 +10,7 @@
 #include "materia/core/types.hpp"
 #include "materia/scene/expression.hpp"
 
-namespace materia::inline MATERIA_NS::scene {
+namespace materia::scene {
 
 /// Reads keys of one table. Construction rejects keys not in `valid`. Defaults that are used are
 /// written into the table, so that it ends up as the fully resolved scene.
@@ -59,4 +59,4 @@ class TableReader {
 /// Expression or number at node n (one array element).
 Expression expression_at(const TableReader& r, const toml::node* n, const std::string& key, const std::string& allowed);
 
-}  // namespace materia::inline MATERIA_NS::scene
+}  // namespace materia::scene

@@ -5,7 +5,6 @@
 #include <set>
 #include <string>
 #include <vector>
-#include "materia/core/types.hpp"
 
 #include "materia/boundary/walls.hpp"
 #include "materia/materials/material.hpp"
@@ -14,7 +13,7 @@
 #include "materia/solver/settings.hpp"
 #include "materia/transfer/transfer.hpp"
 
-namespace materia::inline MATERIA_NS::scene {
+namespace materia::scene {
 
 /// Shape function families.
 enum class ShapeKind { linear, gimp, cpgimp, cpdi, bspline2, bspline3 };
@@ -77,4 +76,4 @@ const std::vector<std::string>& particle_field_names();
 /// Throws InputError naming file, line, column and the fix.
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides);
 
-}  // namespace materia::inline MATERIA_NS::scene
+}  // namespace materia::scene

@@ -1,11 +1,10 @@
 // Levenshtein distance for "did you mean" suggestions.
 #include "materia/scene/suggest.hpp"
-#include "materia/core/types.hpp"
 
 #include <algorithm>
 #include <cctype>
 
-namespace materia::inline MATERIA_NS::scene {
+namespace materia::scene {
 
 namespace {
 std::size_t edit_distance(const std::string& a, const std::string& b) {
@@ -48,4 +47,4 @@ std::string suggestion(const std::string& word, const std::vector<std::string>& 
   return s + ")";
 }
 
-}  // namespace materia::inline MATERIA_NS::scene
+}  // namespace materia::scene

@@ -2,9 +2,8 @@
 #pragma once
 #include <string>
 #include <vector>
-#include "materia/core/types.hpp"
 
-namespace materia::inline MATERIA_NS::scene {
+namespace materia::scene {
 
 /// The candidate closest to `word` by edit distance, or "" if none is close.
 std::string closest(const std::string& word, const std::vector<std::string>& candidates);
@@ -12,4 +11,4 @@ std::string closest(const std::string& word, const std::vector<std::string>& can
 /// ", did you mean 'x'?" or "", plus the list of valid names.
 std::string suggestion(const std::string& word, const std::vector<std::string>& candidates);
 
-}  // namespace materia::inline MATERIA_NS::scene
+}  // namespace materia::scene

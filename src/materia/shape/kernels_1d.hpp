@@ -6,7 +6,7 @@
 
 #include "materia/core/types.hpp"
 
-namespace materia::inline MATERIA_NS::shape {
+namespace materia::shape {
 
 /// Linear hat function N(u) = 1 - |u| on |u| < 1.
 struct Linear {
@@ -136,4 +136,4 @@ struct Cpdi {
   static constexpr const char* name = "cpdi";
 };
 
-}  // namespace materia::inline MATERIA_NS::shape
+}  // namespace materia::shape

@@ -5,13 +5,12 @@
 #include <array>
 #include <cmath>
 #include <type_traits>
-#include "materia/core/types.hpp"
 
 #include "materia/core/vec.hpp"
 #include "materia/grid/grid_geometry.hpp"
 #include "materia/shape/kernels_1d.hpp"
 
-namespace materia::inline MATERIA_NS::shape {
+namespace materia::shape {
 
 constexpr int ipow(int b, int e) {
   return e == 0 ? 1 : b * ipow(b, e - 1);
@@ -51,8 +50,7 @@ inline constexpr bool is_tensor_product = !std::is_same_v<S, Cpdi>;
 /// Stencil of a particle at x (m). `domain` holds the particle's half-domain vectors as columns
 /// (m): GIMP reads its diagonal as half-lengths, CPDI its columns r_a (current configuration).
 /// Returns false if a CPDI or cpGIMP domain spans more nodes than the stencil holds.
-/// With Grad = false the tensor-product shapes leave g unset (passes that read only w).
-template <int D, class S, bool Grad = true>
+template <int D, class S>
 bool compute_stencil(const grid::GridGeometry<D>& geo, const Vec<D>& x, const Mat<D>& domain, StencilOf<D, S>& st) {
   constexpr int W = S::width;
   const Real inv_h = Real(1) / geo.cell_size;
@@ -71,14 +69,12 @@ bool compute_stencil(const grid::GridGeometry<D>& geo, const Vec<D>& x, const Ma
       Real w = 1;
       for (int a = 0; a < D; ++a) w *= w1[a][o[static_cast<std::size_t>(a)]];
       st.w[static_cast<std::size_t>(n)] = w;
-      if constexpr (Grad) {
-        Vec<D> g = Vec<D>::filled(inv_h);
-        for (int a = 0; a < D; ++a) {
-          const int k = o[static_cast<std::size_t>(a)];
-          for (int b = 0; b < D; ++b) g[b] *= (a == b ? dw1[a][k] : w1[a][k]);
-        }
-        st.g[static_cast<std::size_t>(n)] = g;
+      Vec<D> g = Vec<D>::filled(inv_h);
+      for (int a = 0; a < D; ++a) {
+        const int k = o[static_cast<std::size_t>(a)];
+        for (int b = 0; b < D; ++b) g[b] *= (a == b ? dw1[a][k] : w1[a][k]);
       }
+      st.g[static_cast<std::size_t>(n)] = g;
     }
     return true;
   } else {
@@ -139,4 +135,4 @@ bool compute_stencil(const grid::GridGeometry<D>& geo, const Vec<D>& x, const Ma
   }
 }
 
-}  // namespace materia::inline MATERIA_NS::shape
+}  // namespace materia::shape

@@ -2,10 +2,9 @@
 // 1D weights per direction (the W^D node weights are formed on the fly, so nothing of size W^D is
 // stored), for CPDI the full stencil. One visitor walks the nodes either way.
 #pragma once
-#include "materia/core/types.hpp"
 #include "materia/shape/stencil.hpp"
 
-namespace materia::inline MATERIA_NS::shape {
+namespace materia::shape {
 
 /// The weights of one particle: base node, 1D weights w and derivatives dw (1/m) per direction.
 template <int D, class S>
@@ -71,4 +70,4 @@ inline void for_each_weight(const Weights<D, S>& wt, Fn&& fn) {
   }
 }
 
-}  // namespace materia::inline MATERIA_NS::shape
+}  // namespace materia::shape

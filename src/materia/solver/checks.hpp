@@ -4,12 +4,11 @@
 #include <sstream>
 #include <string>
 #include <vector>
-#include "materia/core/types.hpp"
 
 #include "materia/core/error.hpp"
 #include "materia/solver/simulation.hpp"
 
-namespace materia::inline MATERIA_NS::solver {
+namespace materia::solver {
 
 template <int D>
 std::string format_position(const Vec<D>& x) {
@@ -85,4 +84,4 @@ void check_particles(const Simulation<D>& sim) {
   report_particle_problem(sim, first);
 }
 
-}  // namespace materia::inline MATERIA_NS::solver
+}  // namespace materia::solver

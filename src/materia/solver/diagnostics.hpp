@@ -1,12 +1,11 @@
 // Global diagnostics of a state: energies, mass, linear and angular momentum (energy.csv rows).
 #pragma once
 #include <array>
-#include "materia/core/types.hpp"
 
 #include "materia/solver/simulation.hpp"
 #include "materia/transfer/p2g.hpp"
 
-namespace materia::inline MATERIA_NS::solver {
+namespace materia::solver {
 
 /// One energy.csv row. Components a dimension lacks are 0.
 struct Diagnostics {
@@ -66,4 +65,4 @@ Diagnostics diagnose(const Simulation<D>& sim) {
   return d;
 }
 
-}  // namespace materia::inline MATERIA_NS::solver
+}  // namespace materia::solver

@@ -1,11 +1,10 @@
 // Grid verbs of the step: nodal velocities, the momentum update, and the work of external forces.
 #pragma once
 #include <vector>
-#include "materia/core/types.hpp"
 
 #include "materia/grid/grid.hpp"
 
-namespace materia::inline MATERIA_NS::solver {
+namespace materia::solver {
 
 /// v_i = (m v)_i / m_i on nodes with mass, 0 elsewhere.
 template <int D>
@@ -67,4 +66,4 @@ GridWork grid_work(const grid::Grid<D>& g, const Vec<D>& gravity, Real damping, 
   return w;
 }
 
-}  // namespace materia::inline MATERIA_NS::solver
+}  // namespace materia::solver

@@ -1,10 +1,9 @@
 // Run-time settings of the explicit solver, all chosen outside the particle loops.
 #pragma once
-#include "materia/core/types.hpp"
 #include "materia/core/vec.hpp"
 #include "materia/transfer/transfer.hpp"
 
-namespace materia::inline MATERIA_NS::solver {
+namespace materia::solver {
 
 /// How the time step is chosen.
 enum class TimeStepMode { fixed, cfl };
@@ -36,4 +35,4 @@ struct Settings {
   }
 };
 
-}  // namespace materia::inline MATERIA_NS::solver
+}  // namespace materia::solver

@@ -4,7 +4,6 @@
 #include <functional>
 #include <string>
 #include <vector>
-#include "materia/core/types.hpp"
 
 #include "materia/boundary/walls.hpp"
 #include "materia/core/kernel_timers.hpp"
@@ -14,7 +13,7 @@
 #include "materia/particles/particle_set.hpp"
 #include "materia/solver/settings.hpp"
 
-namespace materia::inline MATERIA_NS::solver {
+namespace materia::solver {
 
 /// Everything a step reads and writes.
 template <int D>
@@ -75,4 +74,4 @@ std::vector<materials::MaterialGroup> group_by_material(const particles::Particl
   return groups;
 }
 
-}  // namespace materia::inline MATERIA_NS::solver
+}  // namespace materia::solver

@@ -4,13 +4,12 @@
 #include <vector>
 
 #include "materia/boundary/walls.hpp"
-#include "materia/core/types.hpp"
 #include "materia/materials/update_stress.hpp"
 #include "materia/solver/checks.hpp"
 #include "materia/solver/grid_update.hpp"
 #include "materia/transfer/g2p.hpp"
 
-namespace materia::inline MATERIA_NS::solver {
+namespace materia::solver {
 
 /// Advance the simulation by dt (s) with shape function S.
 /// USL (Sulsky et al. 1994): stress updated after the grid solve, from the new grid velocity.
@@ -141,4 +140,4 @@ Real stable_time_step(Simulation<D>& sim) {
   return dt;
 }
 
-}  // namespace materia::inline MATERIA_NS::solver
+}  // namespace materia::solver

@@ -3,11 +3,10 @@
 // particle reads only those, so bins run in parallel.
 #pragma once
 #include <algorithm>
-#include "materia/core/types.hpp"
 
 #include "materia/transfer/p2g.hpp"
 
-namespace materia::inline MATERIA_NS::transfer {
+namespace materia::transfer {
 
 /// Sums over a particle's stencil of the node records r_i (L lanes: the grid velocities a pass
 /// reads): s0 = sum w r, moment[a] = sum w o_a r (o the node's offset from the stencil base, so
@@ -190,4 +189,4 @@ void g2p_velocity_gradient(const grid::Grid<D>& g, const grid::ParticleBlocks<D>
     g2p_velocity_gradient_kernel<D, S, Transfer::pic>(g, blocks, p, dt, advect);
 }
 
-}  // namespace materia::inline MATERIA_NS::transfer
+}  // namespace materia::transfer

@@ -4,11 +4,10 @@
 #pragma once
 #include <array>
 #include <vector>
-#include "materia/core/types.hpp"
 
 #include "materia/grid/particle_blocks.hpp"
 
-namespace materia::inline MATERIA_NS::transfer {
+namespace materia::transfer {
 
 /// A node record of L lanes: the fields a pass moves between particles and one node, packed so that
 /// one node's update is one vector operation (GCC/Clang vector extension; the compiler maps it to
@@ -91,4 +90,4 @@ void for_each_reached_node(const typename grid::ParticleBlocks<D>::Bin& bin, Fn&
   }
 }
 
-}  // namespace materia::inline MATERIA_NS::transfer
+}  // namespace materia::transfer

@@ -3,7 +3,6 @@
 // through block-local grids, so every node sum has a fixed order.
 #pragma once
 #include "materia/core/error.hpp"
-#include "materia/core/types.hpp"
 #include "materia/grid/grid.hpp"
 #include "materia/grid/particle_blocks.hpp"
 #include "materia/particles/particle_set.hpp"
@@ -11,7 +10,7 @@
 #include "materia/transfer/local_grid.hpp"
 #include "materia/transfer/transfer.hpp"
 
-namespace materia::inline MATERIA_NS::transfer {
+namespace materia::transfer {
 
 /// The particle domain the stencil of S reads, in the current configuration (m): CPDI the deformed
 /// vectors r_a = F r_a^0; cpGIMP the half-lengths lp_a = lp0_a |F e_a| (the stretch of the domain's
@@ -37,10 +36,10 @@ inline Mat<D> particle_domain(const particles::ParticleSet<D>& p, std::size_t i)
 }
 
 /// Stencil of particle i. False if its CPDI or cpGIMP domain spans more nodes than the stencil.
-template <int D, class S, bool Grad = true>
+template <int D, class S>
 inline bool particle_stencil(const particles::ParticleSet<D>& p, std::size_t i, const grid::GridGeometry<D>& geo,
                              shape::StencilOf<D, S>& st) {
-  return shape::compute_stencil<D, S, Grad>(geo, p.position[i], particle_domain<D, S>(p, i), st);
+  return shape::compute_stencil<D, S>(geo, p.position[i], particle_domain<D, S>(p, i), st);
 }
 
 /// True when a pass with transfer T needs the weight gradients: everything but MLS, whose force
@@ -150,15 +149,11 @@ void p2g_kernel(const particles::ParticleSet<D>& p, const grid::ParticleBlocks<D
           for (int r = 0; r < D; ++r) u0[Ln::external + r] = m * p.body_force[i][r];
       }
       if constexpr (affine) {
-        for (int r = 0; r < D; ++r) {
-          Real um = 0, uf = 0;
+        for (int r = 0; r < D; ++r)
           for (int a = 0; a < D; ++a) {
-            um += mc(r, a) * d0[a];
-            uf += bm(r, a) * d0[a];
+            if constexpr (momentum && is_affine(T)) u0[Ln::momentum + r] += mc(r, a) * d0[a];
+            if constexpr (force && mls) u0[Ln::force + r] += bm(r, a) * d0[a];
           }
-          if constexpr (momentum && is_affine(T)) u0[Ln::momentum + r] += um;
-          if constexpr (force && mls) u0[Ln::force + r] = uf;
-        }
         for (int a = 0; a < D; ++a)
           for (int o = 1; o < W; ++o)
             for (int r = 0; r < D; ++r) {
@@ -216,4 +211,4 @@ void p2g(const particles::ParticleSet<D>& p, const grid::ParticleBlocks<D>& bloc
   with_transfer(t, run);
 }
 
-}  // namespace materia::inline MATERIA_NS::transfer
+}  // namespace materia::transfer

@@ -1,11 +1,10 @@
 // The closed choices of particle-grid transfer and stress-update order.
 #pragma once
 #include <type_traits>
-#include "materia/core/types.hpp"
 
 #include "materia/shape/kernels_1d.hpp"
 
-namespace materia::inline MATERIA_NS::transfer {
+namespace materia::transfer {
 
 /// Particle-grid velocity transfer.
 enum class Transfer { pic, flip, apic, mls };
@@ -40,4 +39,4 @@ decltype(auto) with_transfer(Transfer t, F&& f) {
   return f.template operator()<Transfer::apic>();
 }
 
-}  // namespace materia::inline MATERIA_NS::transfer
+}  // namespace materia::transfer
