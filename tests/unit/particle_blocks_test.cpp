@@ -1,5 +1,6 @@
 // Binning of particles by grid block and the colouring that makes the parallel P2G deterministic.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -33,8 +34,23 @@ void check_binning(int cells, std::size_t n) {
     for (int a = 0; a < D; ++a) xi[a] = g.origin[a] + u(rng) * cells * g.cell_size;
   x[0] = g.upper();  // on the upper faces: binned into the last block
   grid::ParticleBlocks<D> b;
-  for (int pass = 0; pass < 2; ++pass) {  // the scratch counts must be clean for the second call
+  const int saved_threads = omp_get_max_threads();
+  std::vector<std::uint32_t> order_1;
+  // The scratch counts must be clean for later calls; the result is the same for any thread count,
+  // with the particles in random order (a run per particle) and sorted by bin (few runs).
+  for (int pass = 0; pass < 8; ++pass) {
+    if (pass == 4) {
+      std::vector<Vec<D>> sorted;
+      for (std::uint32_t i : b.order) sorted.push_back(x[i]);
+      x = sorted;
+      order_1.clear();
+    }
+    const int threads = 1 + pass % 4;
+    omp_set_num_threads(threads);
     grid::bin_particles(g, x, b);
+    omp_set_num_threads(saved_threads);
+    if (order_1.empty()) order_1 = b.order;
+    ASSERT_EQ(b.order, order_1) << threads << " threads";
     // Every particle once, ascending within its bin, in the bin whose block holds its cell.
     std::multiset<std::size_t> seen(b.order.begin(), b.order.end());
     ASSERT_EQ(seen.size(), n);
@@ -61,6 +77,15 @@ void check_binning(int cells, std::size_t n) {
     EXPECT_EQ(listed, n);
     for (std::size_t q = 0; q + 1 < b.bins.size(); ++q) EXPECT_EQ(b.bins[q].end, b.bins[q + 1].begin);
   }
+  // A range of the particles (one velocity field's): exactly those, in their blocks' order.
+  omp_set_num_threads(2);
+  grid::bin_particles(g, x, b, 7, n - 5);
+  omp_set_num_threads(saved_threads);
+  ASSERT_EQ(b.order.size(), n - 12);
+  std::vector<std::uint32_t> expected;
+  for (std::uint32_t i : order_1)
+    if (i >= 7 && i < n - 5) expected.push_back(i);
+  EXPECT_EQ(b.order, expected);
 }
 }  // namespace
 

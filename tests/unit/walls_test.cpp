@@ -5,6 +5,7 @@
 
 #include "materia/boundary/walls.hpp"
 #include "materia/shape/stencil.hpp"
+#include "materia/solver/grid_update.hpp"
 
 namespace {
 
@@ -350,3 +351,115 @@ TEST(WallsFold, ForcesFoldOddOnConstrainedComponents) {
 }  // namespace fold
 
 }  // namespace
+
+/// Every face non-open with a different kind and wall velocity (a velocity wall at t and later).
+template <int D>
+bc::Walls<D> mixed_walls(Real t) {
+  bc::Walls<D> w;
+  const bc::WallKind kinds[] = {bc::WallKind::slip, bc::WallKind::fixed, bc::WallKind::velocity};
+  for (int f = 0; f < 2 * D; ++f) {
+    auto& c = w[static_cast<std::size_t>(f)];
+    c.kind = kinds[f % 3];
+    if (c.kind == bc::WallKind::velocity)
+      for (int a = 0; a < D; ++a) c.velocity[a] = 0.1 * (a + 1) + t;
+  }
+  return w;
+}
+
+/// The fused walls (one visit for v and v_new) give bitwise what two visits give.
+template <int D>
+void check_fused_walls() {
+  const auto g = small_grid<D>();
+  const auto w0 = mixed_walls<D>(0.0), w1 = mixed_walls<D>(0.5);
+  auto v = field(g), v_new = field(g);
+  for (auto& x : v_new) x = Real(-0.5) * x;
+  auto v_ref = v, v_new_ref = v_new;
+  bc::apply_walls(w0, g, v_ref);
+  bc::apply_walls(w1, g, v_new_ref);
+  bc::apply_walls(w0, w1, g, v, v_new);
+  for (std::size_t k = 0; k < v.size(); ++k)
+    for (int a = 0; a < D; ++a) {
+      ASSERT_EQ(v[k][a], v_ref[k][a]) << "node " << k;
+      ASSERT_EQ(v_new[k][a], v_new_ref[k][a]) << "node " << k;
+    }
+}
+
+TEST(Walls, BothVelocitiesInOneVisitAsInTwo) {
+  check_fused_walls<1>();
+  check_fused_walls<2>();
+  check_fused_walls<3>();
+}
+
+/// fold_ghosts gives what the two folds give: mass, momentum and force bitwise, the external force
+/// to round-off (edge and corner mirrors add their terms in another order).
+template <int D>
+void check_fused_fold() {
+  auto g = small_grid<D>();
+  const auto walls = mixed_walls<D>(0.0);
+  Vec<D> gravity;
+  for (int a = 0; a < D; ++a) gravity[a] = -1.0 - a;
+  const auto n = static_cast<std::size_t>(g.size());
+  const auto base = field(g);
+  for (std::size_t k = 0; k < n; ++k) {
+    g.mass[k] = 1.0 + 0.01 * static_cast<Real>(k % 17);
+    g.momentum[k] = base[k];
+    g.force[k] = Real(0.3) * base[k];
+    g.external_force[k] = Real(-0.2) * base[k];
+  }
+  auto mass = g.mass;
+  auto mom = g.momentum, force = g.force, ext = g.external_force;
+  bc::fold_ghost_mass_momentum(walls, g, mass, mom, &ext, gravity);
+  bc::fold_ghost_forces(walls, g, force, ext);
+  bc::fold_ghosts(walls, g, gravity);
+  for (std::size_t k = 0; k < n; ++k) {
+    ASSERT_EQ(g.mass[k], mass[k]) << "node " << k;
+    for (int a = 0; a < D; ++a) {
+      ASSERT_EQ(g.momentum[k][a], mom[k][a]) << "node " << k;
+      ASSERT_EQ(g.force[k][a], force[k][a]) << "node " << k;
+      ASSERT_NEAR(g.external_force[k][a], ext[k][a], 1e-12 * (1 + std::abs(ext[k][a]))) << "node " << k;
+    }
+  }
+}
+
+TEST(WallsFold, OneVisitFoldsAsTheTwoFolds) {
+  check_fused_fold<1>();
+  check_fused_fold<2>();
+  check_fused_fold<3>();
+}
+
+/// The fused grid update (both velocities in one pass, then the walls on both) gives bitwise what
+/// velocities, walls on v, update, walls on v_new give, with damping (which reads v).
+template <int D>
+void check_fused_update() {
+  auto g = small_grid<D>();
+  const auto w0 = mixed_walls<D>(0.0), w1 = mixed_walls<D>(0.5);
+  Vec<D> gravity;
+  for (int a = 0; a < D; ++a) gravity[a] = -1.0 - a;
+  const auto n = static_cast<std::size_t>(g.size());
+  const auto base = field(g);
+  for (std::size_t k = 0; k < n; ++k) {
+    g.mass[k] = k % 5 == 0 ? 0.0 : 1.0 + 0.01 * static_cast<Real>(k % 17);
+    g.momentum[k] = base[k];
+    g.force[k] = Real(0.3) * base[k];
+    g.external_force[k] = Real(-0.2) * base[k];
+  }
+  const Real damping = 2.5, dt = 1e-3;
+  auto ref = g;
+  materia::solver::grid_velocities(ref);
+  bc::apply_walls(w0, ref, ref.velocity);
+  materia::solver::integrate_grid(ref, gravity, damping, dt);
+  bc::apply_walls(w1, ref, ref.velocity_new);
+  materia::solver::grid_velocities_and_update(g, gravity, damping, dt);
+  bc::apply_walls(w0, w1, g, g.velocity, g.velocity_new);
+  for (std::size_t k = 0; k < n; ++k)
+    for (int a = 0; a < D; ++a) {
+      ASSERT_EQ(g.velocity[k][a], ref.velocity[k][a]) << "node " << k;
+      ASSERT_EQ(g.velocity_new[k][a], ref.velocity_new[k][a]) << "node " << k;
+    }
+}
+
+TEST(Walls, FusedGridUpdateAsTheSeparateVerbs) {
+  check_fused_update<1>();
+  check_fused_update<2>();
+  check_fused_update<3>();
+}

@@ -103,6 +103,19 @@ inline bool constrained(const FaceCondition<D>& c, int normal, int b) {
   return b == normal || c.kind != WallKind::slip;
 }
 
+/// The face condition c on component b of the velocity vk of a wall node at `depth` (mirror
+/// velocity vm): see apply_walls.
+template <int D>
+inline void wall_velocity(const FaceCondition<D>& c, int a, int depth, Vec<D>& vk, const Vec<D>& vm) {
+  for (int b = 0; b < D; ++b) {
+    if (depth == 0) {
+      if (constrained(c, a, b)) vk[b] = c.velocity[b];
+    } else {
+      vk[b] = constrained(c, a, b) ? 2 * c.velocity[b] - vm[b] : vm[b];
+    }
+  }
+}
+
 /// Impose the face conditions on a node velocity field (m/s).
 /// On the face's node layer: the normal component equals the wall's (slip, fixed, velocity) and the
 /// tangential ones too (fixed, velocity). On the ghost layers the field is reflected about the face:
@@ -112,15 +125,54 @@ inline bool constrained(const FaceCondition<D>& c, int normal, int b) {
 template <int D>
 void apply_walls(const Walls<D>& walls, const grid::Grid<D>& g, std::vector<Vec<D>>& v) {
   for_each_wall_node(walls, g, [&](std::size_t k, std::size_t m, int depth, const FaceCondition<D>& c, int a) {
-    Vec<D>& vk = v[k];
-    for (int b = 0; b < D; ++b) {
-      if (depth == 0) {
-        if (constrained(c, a, b)) vk[b] = c.velocity[b];
-      } else {
-        vk[b] = constrained(c, a, b) ? 2 * c.velocity[b] - v[m][b] : v[m][b];
-      }
-    }
+    wall_velocity(c, a, depth, v[k], v[m]);
   });
+}
+
+/// apply_walls(walls, g, v) and then apply_walls(walls_new, g, v_new), in one visit of the wall
+/// layers (`walls_new`: the same faces at a later time, so the same kinds). Node by node the two
+/// fields get the operations they would get in two visits, in the same order.
+template <int D>
+void apply_walls(const Walls<D>& walls, const Walls<D>& walls_new, const grid::Grid<D>& g, std::vector<Vec<D>>& v,
+                 std::vector<Vec<D>>& v_new) {
+  for_each_wall_node(walls, g, [&](std::size_t k, std::size_t m, int depth, const FaceCondition<D>& c, int a) {
+    wall_velocity(c, a, depth, v[k], v[m]);
+    const auto face = static_cast<std::size_t>(&c - walls.data());
+    wall_velocity(walls_new[face], a, depth, v_new[k], v_new[m]);
+  });
+}
+
+/// One ghost node k's fold of mass and momentum onto its mirror m (see fold_ghost_mass_momentum).
+template <int D>
+inline void fold_mass_momentum(const FaceCondition<D>& c, int a, std::size_t k, std::size_t m, std::vector<Real>& mass,
+                               std::vector<Vec<D>>& momentum, std::vector<Vec<D>>* external_force,
+                               const Vec<D>& gravity) {
+  const Real mk = mass[k];
+  if (mk == 0) return;
+  mass[m] += mk;
+  for (int b = 0; b < D; ++b) {
+    if (constrained(c, a, b)) {
+      momentum[m][b] += 2 * c.velocity[b] * mk - momentum[k][b];
+      if (external_force) (*external_force)[m][b] -= 2 * mk * gravity[b];
+    } else {
+      momentum[m][b] += momentum[k][b];
+    }
+  }
+  mass[k] = 0;
+  momentum[k] = Vec<D>{};
+}
+
+/// One ghost node k's fold of the internal and external forces onto its mirror m (see fold_ghost_forces).
+template <int D>
+inline void fold_forces(const FaceCondition<D>& c, int a, std::size_t k, std::size_t m, std::vector<Vec<D>>& force,
+                        std::vector<Vec<D>>& external_force) {
+  for (int b = 0; b < D; ++b) {
+    const Real s = constrained(c, a, b) ? Real(-1) : Real(1);
+    force[m][b] += s * force[k][b];
+    external_force[m][b] += s * external_force[k][b];
+  }
+  force[k] = Vec<D>{};
+  external_force[k] = Vec<D>{};
 }
 
 /// Fold the mass and momentum that P2G left on the ghost layers onto their mirror nodes, and clear the
@@ -137,20 +189,7 @@ void fold_ghost_mass_momentum(const Walls<D>& walls, const grid::Grid<D>& g, std
                               std::vector<Vec<D>>& momentum, std::vector<Vec<D>>* external_force = nullptr,
                               const Vec<D>& gravity = Vec<D>{}) {
   for_each_wall_node(walls, g, [&](std::size_t k, std::size_t m, int depth, const FaceCondition<D>& c, int a) {
-    if (depth == 0) return;
-    const Real mk = mass[k];
-    if (mk == 0) return;
-    mass[m] += mk;
-    for (int b = 0; b < D; ++b) {
-      if (constrained(c, a, b)) {
-        momentum[m][b] += 2 * c.velocity[b] * mk - momentum[k][b];
-        if (external_force) (*external_force)[m][b] -= 2 * mk * gravity[b];
-      } else {
-        momentum[m][b] += momentum[k][b];
-      }
-    }
-    mass[k] = 0;
-    momentum[k] = Vec<D>{};
+    if (depth != 0) fold_mass_momentum(c, a, k, m, mass, momentum, external_force, gravity);
   });
 }
 
@@ -160,14 +199,22 @@ template <int D>
 void fold_ghost_forces(const Walls<D>& walls, const grid::Grid<D>& g, std::vector<Vec<D>>& force,
                        std::vector<Vec<D>>& external_force) {
   for_each_wall_node(walls, g, [&](std::size_t k, std::size_t m, int depth, const FaceCondition<D>& c, int a) {
+    if (depth != 0) fold_forces(c, a, k, m, force, external_force);
+  });
+}
+
+/// fold_ghost_mass_momentum (with the external force) and then fold_ghost_forces, in one visit of
+/// the wall layers, for a grid that holds all of P2G's deposit. The two folds touch different
+/// fields except the external force, and a face's fold of the mass never reaches the ghosts of an
+/// earlier face (their mass is already folded), so each ghost's external force is complete when
+/// its own face folds it. The one difference is round-off: a node that mirrors ghosts of two faces
+/// (along an edge or at a corner) gets its external-force terms added in another order.
+template <int D>
+void fold_ghosts(const Walls<D>& walls, grid::Grid<D>& g, const Vec<D>& gravity) {
+  for_each_wall_node(walls, g, [&](std::size_t k, std::size_t m, int depth, const FaceCondition<D>& c, int a) {
     if (depth == 0) return;
-    for (int b = 0; b < D; ++b) {
-      const Real s = constrained(c, a, b) ? Real(-1) : Real(1);
-      force[m][b] += s * force[k][b];
-      external_force[m][b] += s * external_force[k][b];
-    }
-    force[k] = Vec<D>{};
-    external_force[k] = Vec<D>{};
+    fold_mass_momentum(c, a, k, m, g.mass, g.momentum, &g.external_force, gravity);
+    fold_forces(c, a, k, m, g.force, g.external_force);
   });
 }
 

@@ -2,6 +2,8 @@
 // that lets P2G scatter in parallel with a fixed summation order (DESIGN-NOTES: the grid block as
 // the unit of work).
 #pragma once
+#include <omp.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -12,6 +14,24 @@
 #include "materia/grid/grid.hpp"
 
 namespace materia::grid {
+
+/// Local node coordinates lo..hi (inclusive, per direction, 0 .. 2B - 1 over the 2^D grid blocks a
+/// bin reaches: transfer::LocalGrid) that a bin's stencils reach; empty when hi < lo.
+template <int D>
+struct NodeBox {
+  std::array<int, D> lo, hi;
+  NodeBox() {
+    lo.fill(2 * Grid<D>::block_nodes);
+    hi.fill(-1);
+  }
+  /// Widen to the W nodes from stencil base `base` (grid indices) on; `corner` is the bin's local node 0.
+  void add(const std::array<int, D>& base, const std::array<int, D>& corner, int width) {
+    for (std::size_t a = 0; a < static_cast<std::size_t>(D); ++a) {
+      lo[a] = std::min(lo[a], base[a] - corner[a]);
+      hi[a] = std::max(hi[a], base[a] - corner[a] + width - 1);
+    }
+  }
+};
 
 /// Particle indices grouped by the block of B^D cells (B = 8) that holds them, ascending within a
 /// block; the non-empty blocks ("bins") in ascending block order; and the bins of each of the 2^D
@@ -39,18 +59,34 @@ struct ParticleBlocks {
   std::vector<std::uint32_t> order;                          ///< particle indices, by block
   std::vector<Bin> bins;                                     ///< non-empty blocks, ascending key
   std::array<std::vector<std::uint32_t>, colours> coloured;  ///< bins of each colour
+  /// Per bin, the local nodes its particles' stencils reached in the last P2G (transfer::p2g), which
+  /// the G2P passes of the same step read (the positions move only in the last of them); cleared
+  /// by binning, and then G2P visits all the reached blocks' nodes.
+  std::vector<NodeBox<D>> reached;
   // Scratch of the counting sort, kept between steps (count is all zero between calls).
-  std::vector<std::uint32_t> key_of, count;
+  struct Run {
+    std::uint32_t key;            ///< block key of the run's particles
+    std::uint32_t begin, length;  ///< particles first + begin .. + length - 1 (relative to first)
+    std::uint32_t destination;    ///< where the run goes in `order`
+  };
+  std::vector<std::uint32_t> count;
   std::vector<std::uint32_t> touched;
+  std::vector<std::vector<Run>> runs;  ///< per thread, over its contiguous share of the particles
 };
 
 /// Bin the particles first .. last - 1 at positions x (m) by block (the particles of one velocity
-/// field; by default all): a counting sort, O(particles + non-empty blocks log non-empty blocks);
-/// the per-block counts are reset after use, so no pass touches every block of a large, mostly
-/// empty domain. `order` holds the particle indices themselves.
+/// field; by default all): a counting sort over runs of equal keys. Each thread computes the keys
+/// of a contiguous share of the particles and splits it into runs; the counts, the bins and each
+/// run's place are then found serially over the runs (particles kept in block order by
+/// solver::sort_particles form few runs: about the bins plus twice the particles that changed
+/// block since the last reordering), and the threads write their runs into `order`. The result is
+/// the same for any thread count: a bin's particles in ascending index. The per-block counts are
+/// reset after use, so no pass touches every block of a large, mostly empty domain. `order` holds
+/// the particle indices themselves.
 template <int D>
 void bin_particles(const GridGeometry<D>& geo, const std::vector<Vec<D>>& x, ParticleBlocks<D>& b,
                    std::size_t first = 0, std::size_t last = static_cast<std::size_t>(-1)) {
+  using Run = typename ParticleBlocks<D>::Run;
   last = std::min(last, x.size());
   first = std::min(first, last);
   const std::size_t n = last - first;
@@ -63,23 +99,39 @@ void bin_particles(const GridGeometry<D>& geo, const std::vector<Vec<D>>& x, Par
   if (nb >= (std::uint64_t(1) << 32)) throw RunError("the grid has more than 2^32 blocks of 8^D cells");
   if (b.count.size() != nb) b.count.assign(nb, 0);
   if (x.size() >= (std::size_t(1) << 32)) throw RunError("more than 2^32 particles");
-  b.key_of.resize(n);
+  b.reached.clear();
+  b.order.resize(n);
   const Real inv_h = Real(1) / geo.cell_size;
-  const auto np = static_cast<std::ptrdiff_t>(n);
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t ii = 0; ii < np; ++ii) {
-    const std::size_t i = first + static_cast<std::size_t>(ii);
-    std::uint32_t k = 0;
-    for (int a = 0; a < D; ++a) {
-      const Real c = std::floor((x[i][a] - geo.origin[a]) * inv_h);
-      const int cell = static_cast<int>(std::clamp(c, Real(0), Real(geo.cells[static_cast<std::size_t>(a)] - 1)));
-      k = k * static_cast<std::uint32_t>(b.blocks[static_cast<std::size_t>(a)]) + static_cast<std::uint32_t>(cell / B);
+  const int threads = omp_get_max_threads();
+  b.runs.resize(static_cast<std::size_t>(threads));
+  auto share = [&](int t) { return n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads); };
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num();
+    auto& runs = b.runs[static_cast<std::size_t>(t)];
+    runs.clear();
+    const std::size_t j0 = share(t), j1 = share(t + 1);
+    for (std::size_t j = j0; j < j1; ++j) {
+      const std::size_t i = first + j;
+      std::uint32_t k = 0;
+      for (int a = 0; a < D; ++a) {
+        const Real c = std::floor((x[i][a] - geo.origin[a]) * inv_h);
+        const int cell = static_cast<int>(std::clamp(c, Real(0), Real(geo.cells[static_cast<std::size_t>(a)] - 1)));
+        k = k * static_cast<std::uint32_t>(b.blocks[static_cast<std::size_t>(a)]) +
+            static_cast<std::uint32_t>(cell / B);
+      }
+      if (!runs.empty() && runs.back().key == k)
+        ++runs.back().length;
+      else
+        runs.push_back(Run{k, static_cast<std::uint32_t>(j), 1, 0});
     }
-    b.key_of[i - first] = k;
   }
   b.touched.clear();
-  for (std::size_t j = 0; j < n; ++j)
-    if (b.count[b.key_of[j]]++ == 0) b.touched.push_back(b.key_of[j]);
+  for (const auto& runs : b.runs)
+    for (const Run& r : runs) {
+      if (b.count[r.key] == 0) b.touched.push_back(r.key);
+      b.count[r.key] += r.length;
+    }
   std::sort(b.touched.begin(), b.touched.end());
   b.bins.resize(b.touched.size());
   std::size_t begin = 0;
@@ -87,9 +139,9 @@ void bin_particles(const GridGeometry<D>& geo, const std::vector<Vec<D>>& x, Par
     auto& bin = b.bins[q];
     std::uint32_t r = b.touched[q];
     for (int a = D - 1; a >= 0; --a) {
-      const auto n = static_cast<std::uint32_t>(b.blocks[static_cast<std::size_t>(a)]);
-      bin.coord[static_cast<std::size_t>(a)] = static_cast<int>(r % n);
-      r /= n;
+      const auto nbl = static_cast<std::uint32_t>(b.blocks[static_cast<std::size_t>(a)]);
+      bin.coord[static_cast<std::size_t>(a)] = static_cast<int>(r % nbl);
+      r /= nbl;
     }
     bin.begin = begin;
     begin += b.count[b.touched[q]];
@@ -98,8 +150,16 @@ void bin_particles(const GridGeometry<D>& geo, const std::vector<Vec<D>>& x, Par
   }
   std::vector<std::size_t> fill(b.bins.size());
   for (std::size_t q = 0; q < b.bins.size(); ++q) fill[q] = b.bins[q].begin;
-  b.order.resize(n);
-  for (std::size_t j = 0; j < n; ++j) b.order[fill[b.count[b.key_of[j]]]++] = static_cast<std::uint32_t>(first + j);
+  for (auto& runs : b.runs)
+    for (Run& r : runs) {
+      std::size_t& f = fill[b.count[r.key]];
+      r.destination = static_cast<std::uint32_t>(f);
+      f += r.length;
+    }
+#pragma omp parallel num_threads(threads)
+  for (const Run& r : b.runs[static_cast<std::size_t>(omp_get_thread_num())])
+    for (std::uint32_t l = 0; l < r.length; ++l)
+      b.order[r.destination + l] = static_cast<std::uint32_t>(first + r.begin + l);
   for (std::uint32_t k : b.touched) b.count[k] = 0;
   for (auto& c : b.coloured) c.clear();
   for (std::size_t q = 0; q < b.bins.size(); ++q) {

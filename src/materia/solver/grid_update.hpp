@@ -33,6 +33,30 @@ void integrate_grid(grid::Grid<D>& g, const Vec<D>& gravity, Real damping, Real 
   }
 }
 
+/// grid_velocities and integrate_grid in one pass, for a grid whose walls are applied to both
+/// velocities afterwards (boundary::apply_walls with two fields). Away from the walls this is the
+/// same arithmetic; on a wall node every component the walls fix is overwritten in both fields, and
+/// each other component of v_new depends only on the same component of v (the damping term is
+/// component by component), which the walls leave as it is. So the result is the same as the three
+/// passes velocities, walls on v, update.
+template <int D>
+void grid_velocities_and_update(grid::Grid<D>& g, const Vec<D>& gravity, Real damping, Real dt) {
+  const Index n = g.size();
+#pragma omp parallel for schedule(static)
+  for (Index k = 0; k < n; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    if (g.mass[i] > 0) {
+      const Real inv_m = Real(1) / g.mass[i];
+      const Vec<D> v = inv_m * g.momentum[i];
+      const Vec<D> a = inv_m * (g.force[i] + g.external_force[i]) + gravity - damping * v;
+      g.velocity[i] = v;
+      g.velocity_new[i] = v + dt * a;
+    } else {
+      g.velocity[i] = g.velocity_new[i] = Vec<D>{};
+    }
+  }
+}
+
 /// Energy exchanged on the grid over one step (J), midpoint rule with the constrained velocities.
 struct GridWork {
   Real external = 0;  ///< work of gravity and body forces: sum_i (f_ext_i + m_i g) . (v_i + v_new_i)/2 dt

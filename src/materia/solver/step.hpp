@@ -86,14 +86,28 @@ void step(Simulation<D>& sim, Real dt) {
         contact::deposit_surface<D, S>(p, sim.fields[k], sim.contact.normal, sim.contact.compression, sim.surfaces[k]);
       if (sim.contact.logistic()) contact::fit_logistic<D, S>(p, sim.fields, sim.logistic_fits);
     });
-  grid_solve([&] {
-    each_deformable([&](auto& f) {
-      boundary::fold_ghost_mass_momentum(walls, f.grid, f.grid.mass, f.grid.momentum, &f.grid.external_force, gravity);
-      grid_velocities(f.grid);
-      boundary::apply_walls(walls, f.grid, f.grid.velocity);
+  // Without contact and USF nothing acts between the two grid solves, which then run fused: one
+  // fold of the ghosts, one pass for both velocities, one visit of the walls for both.
+  const bool fused_grid = !usf && !contact;
+  if (fused_grid)
+    grid_solve([&] {
+      each_deformable([&](auto& f) {
+        boundary::fold_ghosts(walls, f.grid, gravity);
+        grid_velocities_and_update(f.grid, gravity, set.damping, dt);
+        boundary::apply_walls(walls, walls_new, f.grid, f.grid.velocity, f.grid.velocity_new);
+      });
+      set_rigid_velocities(sim, &grid::Grid<D>::velocity);
     });
-    set_rigid_velocities(sim, &grid::Grid<D>::velocity);
-  });
+  else
+    grid_solve([&] {
+      each_deformable([&](auto& f) {
+        boundary::fold_ghost_mass_momentum(walls, f.grid, f.grid.mass, f.grid.momentum, &f.grid.external_force,
+                                           gravity);
+        grid_velocities(f.grid);
+        boundary::apply_walls(walls, f.grid, f.grid.velocity);
+      });
+      set_rigid_velocities(sim, &grid::Grid<D>::velocity);
+    });
   if (usf) {
     // Bardenhagen et al. (2000): contact on the mapped velocities too, which give the strain rate.
     contact_on(&grid::Grid<D>::velocity, false);
@@ -101,20 +115,21 @@ void step(Simulation<D>& sim, Real dt) {
     stress();
     deposit(Deposit::force);
   }
-  grid_solve([&] {
-    each_deformable([&](auto& f) {
-      boundary::fold_ghost_forces(walls, f.grid, f.grid.force, f.grid.external_force);
-      integrate_grid(f.grid, gravity, set.damping, dt);
-      boundary::apply_walls(walls_new, f.grid, f.grid.velocity_new);
+  if (!fused_grid)
+    grid_solve([&] {
+      each_deformable([&](auto& f) {
+        boundary::fold_ghost_forces(walls, f.grid, f.grid.force, f.grid.external_force);
+        integrate_grid(f.grid, gravity, set.damping, dt);
+        boundary::apply_walls(walls_new, f.grid, f.grid.velocity_new);
+      });
+      if (contact) {
+        // A prescribed body moves at V(t + dt) at the end of the step; a free one keeps V(t) until
+        // the contact forces of this step move it (explicit coupling).
+        for (auto& rb : sim.rigid_bodies)
+          if (!rb.free) rb.velocity = rb.velocity_at(sim.time + dt);
+        set_rigid_velocities(sim, &grid::Grid<D>::velocity_new);
+      }
     });
-    if (contact) {
-      // A prescribed body moves at V(t + dt) at the end of the step; a free one keeps V(t) until
-      // the contact forces of this step move it (explicit coupling).
-      for (auto& rb : sim.rigid_bodies)
-        if (!rb.free) rb.velocity = rb.velocity_at(sim.time + dt);
-      set_rigid_velocities(sim, &grid::Grid<D>::velocity_new);
-    }
-  });
   if (contact) {
     contact_on(&grid::Grid<D>::velocity_new, true);
     grid_solve(

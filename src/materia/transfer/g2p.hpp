@@ -24,7 +24,8 @@ struct NoBinWork {
   void operator()(const Bin&, std::size_t, std::size_t) const {}
 };
 
-/// For every bin in parallel: copy the grid velocities the bin reaches into the thread's local grid
+/// For every bin in parallel: copy the grid velocities the bin reaches (the nodes its P2G reached, when
+/// blocks.reached holds them) into the thread's local grid
 /// (lanes 0..D-1 velocity_new, with `old_velocity` lanes D..2D-1 velocity), then for each of its
 /// particles form the StencilSums and call body(i, sums, d0) (d0 = x_base - x_p): each call may write
 /// particle i only; after each chunk of the bin's particles order[j0 .. j1), after(bin, j0, j1),
@@ -40,13 +41,18 @@ void for_each_particle_sums(const grid::Grid<D>& g, const grid::ParticleBlocks<D
     static thread_local std::vector<V> lg;
     ensure_size(lg, LocalGrid<D>::size);
     const auto& bin = blocks.bins[q];
-    for_each_reached_node<D>(bin, [&](int kk, std::ptrdiff_t s) {
+    auto copy = [&](int kk, std::ptrdiff_t s) {
+      if (s < 0) return;  // a block outside the grid: no stencil reaches it
       V& r = lg[static_cast<std::size_t>(kk)];
       const auto gs = static_cast<std::size_t>(s);
       for (int b = 0; b < D; ++b) r[b] = g.velocity_new[gs][b];
       if (old_velocity)
         for (int b = 0; b < D; ++b) r[D + b] = g.velocity[gs][b];
-    });
+    };
+    if (blocks.reached.size() == blocks.bins.size())
+      for_each_node_in_box<D>(bin, blocks.reached[q], copy);  // the nodes this step's P2G reached
+    else
+      for_each_reached_node<D>(bin, copy);
     const auto corner = LocalGrid<D>::corner(bin.coord);
     std::size_t bad = no_failure;
     constexpr std::size_t chunk = 64;  // particles per call of after(): still in L1/L2

@@ -91,22 +91,7 @@ void for_each_reached_node(const typename grid::ParticleBlocks<D>::Bin& bin, Fn&
   }
 }
 
-/// Local node coordinates lo..hi (inclusive, per direction) that a bin's stencils reach.
-template <int D>
-struct NodeBox {
-  std::array<int, D> lo, hi;
-  NodeBox() {
-    lo.fill(LocalGrid<D>::n);
-    hi.fill(-1);
-  }
-  /// Widen to the W nodes from stencil base `base` (grid indices) on; `corner` is the bin's local node 0.
-  void add(const std::array<int, D>& base, const std::array<int, D>& corner, int width) {
-    for (std::size_t a = 0; a < static_cast<std::size_t>(D); ++a) {
-      lo[a] = std::min(lo[a], base[a] - corner[a]);
-      hi[a] = std::max(hi[a], base[a] - corner[a] + width - 1);
-    }
-  }
-};
+using grid::NodeBox;
 
 /// Visit the nodes of box `box` (local coordinates inside the bin's 2^D reached blocks):
 /// fn(local index, storage index), storage index < 0 where the block is not stored.

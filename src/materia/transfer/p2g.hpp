@@ -100,9 +100,9 @@ struct DepositLanes {
 /// node offset o), and record_i += w_ip u_i (+ sum_b dw_b G_b for gradient forces): a few vector
 /// operations per node. Each bin accumulates into its thread's local grid in particle order, then
 /// adds it to the grid; bins run colour by colour (grid/particle_blocks.hpp), so every node sum has
-/// a fixed order.
+/// a fixed order. Each bin's reached nodes are kept in blocks.reached for the G2P passes.
 template <int D, class S, Transfer T, Deposit What, bool Body>
-void p2g_kernel(const particles::ParticleSet<D>& p, const grid::ParticleBlocks<D>& blocks, grid::Grid<D>& g) {
+void p2g_kernel(const particles::ParticleSet<D>& p, grid::ParticleBlocks<D>& blocks, grid::Grid<D>& g) {
   constexpr bool momentum = (static_cast<int>(What) & 1) != 0, force = (static_cast<int>(What) & 2) != 0;
   constexpr bool mls = uses_mls_gradient<S, T>;
   constexpr bool grad = force && !mls;
@@ -114,6 +114,7 @@ void p2g_kernel(const particles::ParticleSet<D>& p, const grid::ParticleBlocks<D
   const Real h = g.geometry.cell_size;
   [[maybe_unused]] Real mls_force_factor = 0;
   if constexpr (mls) mls_force_factor = Real(-1) / (S::inertia * h * h);
+  blocks.reached.resize(blocks.bins.size());
   const std::size_t failed = grid::for_each_bin_by_colour(blocks, [&](std::size_t q) {
     static thread_local std::vector<V> acc;
     ensure_size(acc, LocalGrid<D>::size);
@@ -200,6 +201,7 @@ void p2g_kernel(const particles::ParticleSet<D>& p, const grid::ParticleBlocks<D
       }
       r = V{};
     });
+    blocks.reached[q] = box;
     return bad;
   });
   if (failed != no_failure) throw_domain_too_large(p, failed);
@@ -207,7 +209,7 @@ void p2g_kernel(const particles::ParticleSet<D>& p, const grid::ParticleBlocks<D
 
 /// Deposit `what` of every particle on the grid; `body` says whether particles carry body forces.
 template <int D, class S>
-void p2g(const particles::ParticleSet<D>& p, const grid::ParticleBlocks<D>& blocks, grid::Grid<D>& g, Transfer t,
+void p2g(const particles::ParticleSet<D>& p, grid::ParticleBlocks<D>& blocks, grid::Grid<D>& g, Transfer t,
          Deposit what, bool body) {
   auto run = [&]<Transfer T>() {
     auto with_body = [&]<Deposit W>() {
