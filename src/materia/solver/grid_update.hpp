@@ -17,7 +17,15 @@ void grid_velocities(grid::Grid<D>& g) {
   }
 }
 
-/// Explicit momentum update v_new = v + dt [(f_int + f_ext) / m + g - damping v] on nodes with mass.
+/// v_new = v + dt [(f_int + f_ext) / m + g - damping v] at node i (with mass) of velocity v.
+template <int D>
+inline Vec<D> updated_velocity(const grid::Grid<D>& g, std::size_t i, const Vec<D>& v, const Vec<D>& gravity,
+                               Real damping, Real dt) {
+  const Vec<D> a = (Real(1) / g.mass[i]) * (g.force[i] + g.external_force[i]) + gravity - damping * v;
+  return v + dt * a;
+}
+
+/// Explicit momentum update (updated_velocity) on nodes with mass.
 template <int D>
 void integrate_grid(grid::Grid<D>& g, const Vec<D>& gravity, Real damping, Real dt) {
   const Index n = g.size();
@@ -25,8 +33,7 @@ void integrate_grid(grid::Grid<D>& g, const Vec<D>& gravity, Real damping, Real 
   for (Index k = 0; k < n; ++k) {
     const auto i = static_cast<std::size_t>(k);
     if (g.mass[i] > 0) {
-      const Vec<D> a = (Real(1) / g.mass[i]) * (g.force[i] + g.external_force[i]) + gravity - damping * g.velocity[i];
-      g.velocity_new[i] = g.velocity[i] + dt * a;
+      g.velocity_new[i] = updated_velocity(g, i, g.velocity[i], gravity, damping, dt);
     } else {
       g.velocity_new[i] = Vec<D>{};
     }
@@ -46,11 +53,9 @@ void grid_velocities_and_update(grid::Grid<D>& g, const Vec<D>& gravity, Real da
   for (Index k = 0; k < n; ++k) {
     const auto i = static_cast<std::size_t>(k);
     if (g.mass[i] > 0) {
-      const Real inv_m = Real(1) / g.mass[i];
-      const Vec<D> v = inv_m * g.momentum[i];
-      const Vec<D> a = inv_m * (g.force[i] + g.external_force[i]) + gravity - damping * v;
+      const Vec<D> v = (Real(1) / g.mass[i]) * g.momentum[i];
       g.velocity[i] = v;
-      g.velocity_new[i] = v + dt * a;
+      g.velocity_new[i] = updated_velocity(g, i, v, gravity, damping, dt);
     } else {
       g.velocity[i] = g.velocity_new[i] = Vec<D>{};
     }

@@ -89,25 +89,21 @@ void step(Simulation<D>& sim, Real dt) {
   // Without contact and USF nothing acts between the two grid solves, which then run fused: one
   // fold of the ghosts, one pass for both velocities, one visit of the walls for both.
   const bool fused_grid = !usf && !contact;
-  if (fused_grid)
-    grid_solve([&] {
-      each_deformable([&](auto& f) {
+  grid_solve([&] {
+    each_deformable([&](auto& f) {
+      if (fused_grid) {
         boundary::fold_ghosts(walls, f.grid, gravity);
         grid_velocities_and_update(f.grid, gravity, set.damping, dt);
         boundary::apply_walls(walls, walls_new, f.grid, f.grid.velocity, f.grid.velocity_new);
-      });
-      set_rigid_velocities(sim, &grid::Grid<D>::velocity);
-    });
-  else
-    grid_solve([&] {
-      each_deformable([&](auto& f) {
+      } else {
         boundary::fold_ghost_mass_momentum(walls, f.grid, f.grid.mass, f.grid.momentum, &f.grid.external_force,
                                            gravity);
         grid_velocities(f.grid);
         boundary::apply_walls(walls, f.grid, f.grid.velocity);
-      });
-      set_rigid_velocities(sim, &grid::Grid<D>::velocity);
+      }
     });
+    set_rigid_velocities(sim, &grid::Grid<D>::velocity);
+  });
   if (usf) {
     // Bardenhagen et al. (2000): contact on the mapped velocities too, which give the strain rate.
     contact_on(&grid::Grid<D>::velocity, false);
