@@ -6,8 +6,12 @@ theta = 30 deg, from rest. Slip (mu < tan theta = 0.5774): a = g (sin theta - mu
 displacement a t^2 / 2; stick (mu >= tan theta): the block must not move.
 Targets: mu = 0.3 and mu = 0 (a = g sin theta): v(t) / (a t) within 2 % for t >= 0.05 s and the
 displacement at t = 0.3 s within 2 %; stick (mu = 0.7): |mean displacement along the incline| <
-1e-3 m at t = 0.3 s and |mean velocity| < 1e-3 m/s. mu = 0.6 (4 % above tan theta) is run and
-recorded as information.
+1e-3 m at t = 0.3 s and |mean velocity| < 1e-3 m/s; mu = 0.6, 4 % above tan theta, is a second
+stick case with the same targets.
+The stick runs apply gravity over a ramp of RAMP s (simulation.gravity_ramp): applied suddenly, the
+unstressed elastic block's compression mode makes its normal force swing between 0 and twice its
+weight, so even the continuum block slips while the force is low, and the rigid-block reference
+(static friction holds) does not apply. The sudden-load stick run is kept as information.
 Fast: h = 0.01 m. Full: h = 0.01 m and 0.005 m, the same targets at both. Both to t = 0.3 s.
 """
 import os
@@ -24,7 +28,12 @@ G, THETA = 9.81, np.pi / 6
 T0, T_END = 0.05, 0.3
 V_TOL, X_TOL = 0.02, 0.02                   # slip: v/(a t), displacement (relative)
 STICK_X, STICK_V = 1e-3, 1e-3               # stick: m, m/s
-RUNS = [("slip_mu0.3", 0.3), ("frictionless", 0.0), ("stick_mu0.7", 0.7), ("mu0.6", 0.6)]
+# Gravity ramp of the stick runs (s): about 12 periods 4 H / c_p = 1.7 ms of the block's compression
+# mode (H = 0.05 m, plane-strain c_p = 116 m/s), so the load is quasi-static.
+RAMP = 0.02
+# (name, mu, gravity ramp in s)
+RUNS = [("slip_mu0.3", 0.3, 0.0), ("frictionless", 0.0, 0.0), ("stick_mu0.7", 0.7, RAMP), ("mu0.6", 0.6, RAMP),
+        ("stick_mu0.7_sudden", 0.7, 0.0)]
 
 
 def accel(mu):
@@ -66,9 +75,10 @@ def main():
     suffix = "_fast" if args.fast else ""
     res = {}                                  # (h, name): result
     for h in hs:
-        for name, mu in RUNS:
+        for name, mu, ramp in RUNS:
             out = os.path.join(args.results, f"c4_incline_block{suffix}_h{h}_{name}")
-            mv.run(args, SCENE, out, sets=[f"grid.cell_size={h}", f"contact.friction={mu}"])
+            mv.run(args, SCENE, out,
+                   sets=[f"grid.cell_size={h}", f"contact.friction={mu}", f"simulation.gravity_ramp={ramp}"])
             res[(h, name)] = analyse(out, mu)
     rep.data = {"cell_sizes": hs, "tan_theta": np.tan(THETA),
                 **{f"h{h}_{k}": {kk: vv for kk, vv in r.items() if kk != "series"} for (h, k), r in res.items()}}
@@ -82,11 +92,13 @@ def main():
             rep.check(f"h = {h}: {name} (mu = {r['mu']}): displacement at t = 0.3 s (m), exact {r['displacement_exact']:.6f}",
                       r["displacement"], f"within {X_TOL:.0%} (error {r['displacement_rel_err']:+.2e})",
                       abs(r["displacement_rel_err"]) <= X_TOL)
-        s = res[(h, "stick_mu0.7")]
-        rep.check(f"h = {h}: stick (mu = 0.7): |mean displacement along the incline| at t = 0.3 s (m)",
-                  abs(s["displacement"]), f"< {STICK_X}", abs(s["displacement"]) < STICK_X)
-        rep.check(f"h = {h}: stick (mu = 0.7): |mean velocity| at t = 0.3 s (m/s)", float(np.linalg.norm(s["velocity_end"])),
-                  f"< {STICK_V}", np.linalg.norm(s["velocity_end"]) < STICK_V)
+        for name in ("stick_mu0.7", "mu0.6"):
+            s = res[(h, name)]
+            what = f"h = {h}: stick (mu = {s['mu']}, gravity ramp {RAMP} s)"
+            rep.check(f"{what}: |mean displacement along the incline| at t = 0.3 s (m)", abs(s["displacement"]),
+                      f"< {STICK_X}", abs(s["displacement"]) < STICK_X)
+            rep.check(f"{what}: |mean velocity| at t = 0.3 s (m/s)", float(np.linalg.norm(s["velocity_end"])),
+                      f"< {STICK_V}", np.linalg.norm(s["velocity_end"]) < STICK_V)
     for (h, name), r in res.items():
         extra = (f", v/(a t) {r['v_ratio_min']:.4f}..{r['v_ratio_max']:.4f}, fitted a {r['a_fit']:.4f} "
                  f"(exact {r['a_exact']:.4f})" if "a_fit" in r else "")
@@ -94,15 +106,16 @@ def main():
               f"{r['displacement_exact']:.6g}), speed at 0.3 s {np.linalg.norm(r['velocity_end']):.3g} m/s, max |v| after "
               f"0.05 s {r['v_abs_max_after_t0']:.3g} m/s{extra}")
     for h in hs:
-        c = res[(h, "mu0.6")]
-        print(f"INFO c4_incline_block: h = {h}: mu = 0.6 (tan 30 = 0.577) should stick; moves {c['displacement']:.4g} m, "
-              f"speed at 0.3 s {np.linalg.norm(c['velocity_end']):.3g} m/s (not asserted)")
+        c = res[(h, "stick_mu0.7_sudden")]
+        print(f"INFO c4_incline_block: h = {h}: mu = 0.7 with gravity applied at once (the block's normal force "
+              f"oscillates down to 0): moves {c['displacement']:.4g} m, speed at 0.3 s "
+              f"{np.linalg.norm(c['velocity_end']):.3g} m/s (not asserted)")
 
     plt = mv.plt()
     fig, ax = plt.subplots(1, 3, figsize=(17, 4.5))
     tt = np.linspace(0, T_END, 50)
     styles = {0.01: "o", 0.005: "x"}
-    for i, (name, mu) in enumerate(RUNS):
+    for i, (name, mu, _) in enumerate(RUNS):
         a = accel(mu)
         if a > 0:
             ax[0].plot(tt, a * tt, "-", lw=0.8, color=f"C{i}", label=f"a t = {a:.4f} t")
@@ -119,7 +132,7 @@ def main():
     ax[0].set_xlabel("t (s)")
     ax[0].set_ylabel("mean velocity along the incline (m/s)")
     ax[0].legend(fontsize=7)
-    ax[0].set_title("C4 block on a 30 deg incline (stick: mu = 0.7, mu = 0.6 information)")
+    ax[0].set_title(f"C4 block on a 30 deg incline (stick: mu = 0.7 and 0.6, gravity ramp {RAMP} s; sudden: information)")
     ax[1].axhspan(1 - V_TOL, 1 + V_TOL, color="gray", alpha=0.2, label="target +- 2 %")
     ax[1].set_xlabel("t (s)")
     ax[1].set_ylabel("v / (a t)")
