@@ -83,8 +83,8 @@ struct ParticleBlocks {
 /// the same for any thread count: a bin's particles in ascending index. The per-block counts are
 /// reset after use, so no pass touches every block of a large, mostly empty domain. `order` holds
 /// the particle indices themselves.
-template <int D>
-void bin_particles(const GridGeometry<D>& geo, const std::vector<Vec<D>>& x, ParticleBlocks<D>& b,
+template <int D, class A>
+void bin_particles(const GridGeometry<D>& geo, const std::vector<Vec<D>, A>& x, ParticleBlocks<D>& b,
                    std::size_t first = 0, std::size_t last = static_cast<std::size_t>(-1)) {
   using Run = typename ParticleBlocks<D>::Run;
   last = std::min(last, x.size());

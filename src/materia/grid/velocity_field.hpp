@@ -28,8 +28,8 @@ struct VelocityField {
 };
 
 /// Bin each field's particles by block (every step).
-template <int D>
-void bin_fields(std::vector<VelocityField<D>>& fields, const std::vector<Vec<D>>& x) {
+template <int D, class A>
+void bin_fields(std::vector<VelocityField<D>>& fields, const std::vector<Vec<D>, A>& x) {
   for (auto& f : fields) bin_particles(f.grid.geometry, x, f.blocks, f.begin, f.end);
 }
 

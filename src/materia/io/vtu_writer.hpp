@@ -79,8 +79,8 @@ std::string particles_vtu(const particles::ParticleSet<D>& p, const std::set<std
   }
   // A field in id order (a copy only when the arrays are not in id order).
   auto by_id = [&](const auto& v) {
-    std::remove_cvref_t<decltype(v)> out;
-    if (perm.empty()) return v;
+    std::vector<typename std::remove_cvref_t<decltype(v)>::value_type> out;
+    if (perm.empty()) return decltype(out)(v.begin(), v.end());
     out.resize(n);
     for (std::size_t k = 0; k < n; ++k) out[k] = v[perm[k]];
     return out;

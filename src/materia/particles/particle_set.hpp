@@ -6,31 +6,36 @@
 #include <type_traits>
 #include <vector>
 
+#include "materia/core/page_allocator.hpp"
 #include "materia/core/vec.hpp"
 
 namespace materia::particles {
+
+/// A per-particle array (PageAllocator: each large array starts a page).
+template <class T>
+using Array = std::vector<T, PageAllocator<T>>;
 
 /// All particles of a run. Every array has size(); fields are in SI units, current configuration
 /// unless named otherwise.
 template <int D>
 struct ParticleSet {
-  std::vector<Index> id;                  ///< stable id, from the scene's seeding order
-  std::vector<std::int32_t> body;         ///< index of the body in the scene
-  std::vector<std::int32_t> material;     ///< index of the material in the scene
-  std::vector<Real> mass;                 ///< kg (2D: per metre of depth)
-  std::vector<Real> volume0;              ///< m^3, reference volume V0
-  std::vector<Vec<D>> position;           ///< m, x
-  std::vector<Vec<D>> position0;          ///< m, X (reference position)
-  std::vector<Vec<D>> velocity;           ///< m/s, v
-  std::vector<Mat<D>> affine;             ///< 1/s, APIC/MLS affine velocity C_p (zero for PIC/FLIP)
-  std::vector<Mat<D>> velocity_gradient;  ///< 1/s, L = grad v from the grid (last step); empty for MLS
-                                          ///< with USL, whose L is the affine matrix C_p
-  std::vector<Mat<D>> deformation;        ///< F, deformation gradient
-  std::vector<Mat<D>> stress;             ///< Pa, Cauchy stress sigma (in-plane part in 2D)
-  std::vector<Mat<D>> domain0;            ///< m, half-domain vectors r_a^0 as columns (GIMP, CPDI only)
-  std::vector<Vec<D>> body_force;         ///< m/s^2, body force per unit mass (only with loads)
-  std::vector<Real> strain_energy;        ///< J, stored energy of the particle V0 W
-  std::vector<Real> dissipated_energy;    ///< J, energy dissipated by viscosity so far
+  Array<Index> id;                  ///< stable id, from the scene's seeding order
+  Array<std::int32_t> body;         ///< index of the body in the scene
+  Array<std::int32_t> material;     ///< index of the material in the scene
+  Array<Real> mass;                 ///< kg (2D: per metre of depth)
+  Array<Real> volume0;              ///< m^3, reference volume V0
+  Array<Vec<D>> position;           ///< m, x
+  Array<Vec<D>> position0;          ///< m, X (reference position)
+  Array<Vec<D>> velocity;           ///< m/s, v
+  Array<Mat<D>> affine;             ///< 1/s, APIC/MLS affine velocity C_p (zero for PIC/FLIP)
+  Array<Mat<D>> velocity_gradient;  ///< 1/s, L = grad v from the grid (last step); empty for MLS
+                                    ///< with USL, whose L is the affine matrix C_p
+  Array<Mat<D>> deformation;        ///< F, deformation gradient
+  Array<Mat<D>> stress;             ///< Pa, Cauchy stress sigma (in-plane part in 2D)
+  Array<Mat<D>> domain0;            ///< m, half-domain vectors r_a^0 as columns (GIMP, CPDI only)
+  Array<Vec<D>> body_force;         ///< m/s^2, body force per unit mass (only with loads)
+  Array<Real> strain_energy;        ///< J, stored energy of the particle V0 W
+  Array<Real> dissipated_energy;    ///< J, energy dissipated by viscosity so far
 
   /// Whether domain0 is stored (the shapes that read a particle domain: gimp, cpgimp, cpdi).
   bool keep_domain = true;

@@ -1,0 +1,43 @@
+// An allocator for the large per-particle arrays: each one starts at the beginning of a 4 KiB page,
+// so the arrays a kernel streams together (x_i, v_i, C_i, F_i, sigma_i, ...) always lie at the same
+// place relative to each other within a page, whatever malloc would have done. With plain malloc
+// the speed of P2G depended on where it had put them: an array it maps from the kernel starts 16 B
+// into a page, one from its heap starts wherever the previous allocations ended. The same deck ran
+// its P2G in 50 or 61 ns per particle-step, and the mid-sized decks of sweep3d (whose arrays came
+// from the heap freed by the smaller ones) in 61-67 ns against 51-55 (docs/performance.md).
+// Giving the arrays different offsets within the page was slower still (59 ns). Placement changes
+// speed only, never results.
+#pragma once
+#include <cstddef>
+#include <new>
+
+namespace materia {
+
+template <class T>
+struct PageAllocator {
+  using value_type = T;
+  static constexpr std::size_t page = 4096;
+  /// Below this size an array fits in the caches and is allocated as usual.
+  static constexpr std::size_t threshold = 64 * 1024;
+  static constexpr std::align_val_t small_align{alignof(T) > 16 ? alignof(T) : 16};
+
+  PageAllocator() = default;
+  template <class U>
+  PageAllocator(const PageAllocator<U>&) noexcept {}
+
+  T* allocate(std::size_t n) {
+    const std::size_t bytes = n * sizeof(T);
+    return static_cast<T*>(::operator new (bytes, bytes < threshold ? small_align : std::align_val_t{page}));
+  }
+
+  void deallocate(T* q, std::size_t n) noexcept {
+    ::operator delete (static_cast<void*>(q), n * sizeof(T) < threshold ? small_align : std::align_val_t{page});
+  }
+
+  template <class U>
+  bool operator==(const PageAllocator<U>&) const noexcept {
+    return true;
+  }
+};
+
+}  // namespace materia
