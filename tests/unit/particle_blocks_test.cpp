@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <set>
 
@@ -176,4 +177,33 @@ TEST(ParticleSet, PermuteMovesWholeParticles) {
     EXPECT_EQ(p.stress[j](0, 1), 5 * r);
   }
   EXPECT_TRUE(p.domain0.empty());
+}
+
+// Every particle array of 64 KiB or more starts a 4 KiB page, whatever malloc would have done
+// (core/page_allocator.hpp), through growth by push_back and after a permutation; small arrays are
+// allocated as usual.
+TEST(ParticleSet, LargeArraysStartAPage) {
+  auto page_offset = [](const void* q) { return reinterpret_cast<std::uintptr_t>(q) % 4096; };
+  particles::ParticleSet<3> p;
+  p.keep_domain = false;
+  const std::size_t n = 5000;  // 5000 x 72 B = 360 KB per matrix array, 40 KB per scalar array
+  for (std::size_t i = 0; i < n; ++i) {
+    const Real r = static_cast<Real>(i);
+    p.add(static_cast<Index>(i), 0, 0, 1, 1, Vec<3>{{r, 0, 0}}, Vec<3>{}, Mat<3>{});
+  }
+  EXPECT_EQ(page_offset(p.position.data()), 0u);
+  EXPECT_EQ(page_offset(p.velocity.data()), 0u);
+  EXPECT_EQ(page_offset(p.affine.data()), 0u);
+  EXPECT_EQ(page_offset(p.deformation.data()), 0u);
+  EXPECT_EQ(page_offset(p.stress.data()), 0u);
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(p.mass.data()) % alignof(Real), 0u);  // 40 KB: below the threshold
+  std::vector<std::uint32_t> order(n);
+  for (std::size_t j = 0; j < n; ++j) order[j] = static_cast<std::uint32_t>(n - 1 - j);
+  std::vector<std::byte> scratch;
+  p.permute(order, scratch);
+  EXPECT_EQ(page_offset(p.stress.data()), 0u);
+  EXPECT_EQ(p.position[0][0], static_cast<Real>(n - 1));
+  particles::ParticleSet<3> copy = p;  // copies allocate through the same allocator
+  EXPECT_EQ(page_offset(copy.deformation.data()), 0u);
+  EXPECT_EQ(copy.position[n - 1][0], 0);
 }
