@@ -483,6 +483,23 @@ def case_check(tmp):
     check(number("particles") == 1024, "check --set grid.cell_size=0.025: particles %g, expected 1024" % number("particles"))
 
 
+def case_check_obstacle(tmp):
+    # materia check names each mesh obstacle and the distance field it will sample (the bowl of
+    # example 05: 1800 triangles; a lattice at half the cell size, 0.01 m).
+    scene = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "examples", "05_ball_in_bowl",
+                         "scene.toml")
+    code, out, err = run(["check", scene], timeout=60)
+    check(code == 0, "check of example 05: exit %d: %s" % (code, err))
+    check(re.search(r"^\s*obstacle:\s+bowl, 1800 triangles", out, re.M), "no obstacle line:\n%s" % out)
+    m = re.search(r"distance field\s+(\d+) x (\d+) x (\d+) points at ([\deE.+-]+) m, exact within ([\deE.+-]+) m "
+                  r"\(([\d.]+) MiB\)", out)
+    check(m, "no distance field line:\n%s" % out)
+    nx, ny, nz, spacing, band, mib = (int(m.group(1)), int(m.group(2)), int(m.group(3)), float(m.group(4)),
+                                      float(m.group(5)), float(m.group(6)))
+    check(nx > 1 and ny > 1 and nz > 1 and spacing > 0 and band > spacing, "distance field %s" % m.group(0))
+    check(abs(mib - 4.0 * nx * ny * nz / 1048576.0) < 0.06, "distance field memory %g MiB for %d points" % (mib, nx * ny * nz))
+
+
 def case_grid_too_large(tmp):
     text = scene_3d_domain(1.0e5, 1.0, 2.0, "center = [5.0, 5.0, 5.0], radius = 1.5")
     scene = write(os.path.join(tmp, "scene.toml"), text)

@@ -296,9 +296,16 @@ int check_dimension(const scene::Scene& sc) {
       std::printf("    rigid %-10s %s, mass %.6g kg%s\n", rb.name.c_str(), rb.free ? "free" : "prescribed", rb.mass,
                   D == 2 ? " per m" : "");
   }
-  for (const auto& ob : sc.obstacles)
+  for (std::size_t k = 0; k < sc.obstacles.size(); ++k) {
+    const auto& ob = sc.obstacles[k];
     std::printf("  obstacle:         %s, %zu triangles from %s, friction %g\n", ob.name.c_str(), ob.triangles.size(),
                 ob.mesh.c_str(), ob.friction);
+    if constexpr (D == 3) {
+      const auto& phi = sim->obstacles[k].phi;
+      std::printf("    distance field  %d x %d x %d points at %g m, exact within %g m (%.1f MiB)\n", phi.points()[0],
+                  phi.points()[1], phi.points()[2], phi.spacing(), phi.band(), phi.bytes() / 1048576.0);
+    }
+  }
   std::printf("  method:           shape %s, transfer %s, scheme %s\n", scene::shape_name(sc.shape),
               scene::transfer_name(sc.settings.transfer), scene::scheme_name(sc.settings.scheme));
   std::printf("  wave speed:       %.6g m/s (largest c + |v| at t = 0)\n", c);

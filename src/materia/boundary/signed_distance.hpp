@@ -107,6 +107,10 @@ class SignedDistance {
 
   bool empty() const { return phi_.empty(); }
   Real spacing() const { return h_; }
+  /// Lattice points per direction.
+  const std::array<int, 3>& points() const { return n_; }
+  /// Bytes of the sampled distances.
+  std::size_t bytes() const { return phi_.size() * sizeof(float); }
   Real band() const { return band_; }
 
   /// phi (m) at x and its gradient (unit-ish outward normal), trilinear; +band outside the lattice.
