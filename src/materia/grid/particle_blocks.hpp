@@ -102,12 +102,13 @@ void bin_particles(const GridGeometry<D>& geo, const std::vector<Vec<D>, A>& x, 
   b.reached.clear();
   b.order.resize(n);
   const Real inv_h = Real(1) / geo.cell_size;
+  // One share per thread the run may use; each share is one iteration, so every share is binned
+  // whatever team the runtime actually gives.
   const int threads = omp_get_max_threads();
   b.runs.resize(static_cast<std::size_t>(threads));
   auto share = [&](int t) { return n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads); };
-#pragma omp parallel num_threads(threads)
-  {
-    const int t = omp_get_thread_num();
+#pragma omp parallel for schedule(static)
+  for (int t = 0; t < threads; ++t) {
     auto& runs = b.runs[static_cast<std::size_t>(t)];
     runs.clear();
     const std::size_t j0 = share(t), j1 = share(t + 1);
@@ -156,10 +157,11 @@ void bin_particles(const GridGeometry<D>& geo, const std::vector<Vec<D>, A>& x, 
       r.destination = static_cast<std::uint32_t>(f);
       f += r.length;
     }
-#pragma omp parallel num_threads(threads)
-  for (const Run& r : b.runs[static_cast<std::size_t>(omp_get_thread_num())])
-    for (std::uint32_t l = 0; l < r.length; ++l)
-      b.order[r.destination + l] = static_cast<std::uint32_t>(first + r.begin + l);
+#pragma omp parallel for schedule(static)
+  for (int t = 0; t < threads; ++t)
+    for (const Run& r : b.runs[static_cast<std::size_t>(t)])
+      for (std::uint32_t l = 0; l < r.length; ++l)
+        b.order[r.destination + l] = static_cast<std::uint32_t>(first + r.begin + l);
   for (std::uint32_t k : b.touched) b.count[k] = 0;
   for (auto& c : b.coloured) c.clear();
   for (std::size_t q = 0; q < b.bins.size(); ++q) {
