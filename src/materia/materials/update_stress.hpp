@@ -11,11 +11,10 @@
 
 namespace materia::materials {
 
-/// F = (I + dt L) F of particle i (and the Tait fluid's regularisation). Precondition:
-/// ParticleSet::gradient(i) holds L for the step.
+/// F = (I + dt L) F of particle i (and the Tait fluid's regularisation), L its velocity gradient
+/// of the step.
 template <class Model, int D>
-inline void advance_deformation(particles::ParticleSet<D>& p, std::size_t i, Real dt) {
-  const Mat<D>& L = p.gradient(i);
+inline void advance_deformation(particles::ParticleSet<D>& p, std::size_t i, const Mat<D>& L, Real dt) {
   // F_new = (I + dt L) F = F + dt L F, formed in registers (no matrix temporaries in memory).
   Mat<D>& F = p.deformation[i];
   Real f[D * D];
@@ -29,17 +28,18 @@ inline void advance_deformation(particles::ParticleSet<D>& p, std::size_t i, Rea
   if constexpr (std::is_same_v<Model, TaitFluid>) TaitFluid::regularize(F);
 }
 
-/// The view of particle i's material state that a model updates.
+/// The view of particle i's material state that a model updates (L its velocity gradient).
 template <int D>
-inline PointState<D> point_state(particles::ParticleSet<D>& p, std::size_t i) {
-  return {p.deformation[i], p.gradient(i), p.volume0[i], p.stress[i], p.strain_energy[i], p.dissipated_energy[i]};
+inline PointState<D> point_state(particles::ParticleSet<D>& p, std::size_t i, const Mat<D>& L) {
+  return {p.deformation[i], L, p.volume0[i], p.stress[i], p.strain_energy[i], p.dissipated_energy[i]};
 }
 
 /// F = (I + dt L) F and the stress (Cauchy, Pa) of particle i with Model.
 template <class Model, int D>
-inline void update_point(const typename Model::Params& params, particles::ParticleSet<D>& p, std::size_t i, Real dt) {
-  advance_deformation<Model>(p, i, dt);
-  PointState<D> s = point_state(p, i);
+inline void update_point(const typename Model::Params& params, particles::ParticleSet<D>& p, std::size_t i,
+                         const Mat<D>& L, Real dt) {
+  advance_deformation<Model>(p, i, L, dt);
+  PointState<D> s = point_state(p, i, L);
   Model::update(params, dt, s);
 }
 
@@ -51,8 +51,14 @@ inline constexpr bool takes_log_of_j = requires(const typename Model::Params& p,
 };
 
 /// Update the particles index[0 .. n) (all of one material m): one dispatch, then an inlined loop.
+/// The velocity gradient of index[k] is gradients[k], or, without gradients, the particle's own
+/// (ParticleSet::gradient).
 template <int D, class I>
-void update_stress_of(const Material& m, particles::ParticleSet<D>& p, const I* index, std::size_t n, Real dt) {
+void update_stress_of(const Material& m, particles::ParticleSet<D>& p, const I* index, std::size_t n, Real dt,
+                      const Mat<D>* gradients = nullptr) {
+  auto gradient = [&](std::size_t k) -> const Mat<D>& {
+    return gradients ? gradients[k] : p.gradient(static_cast<std::size_t>(index[k]));
+  };
   std::visit(
       [&](const auto& params) {
         using Model = typename ModelOf<std::decay_t<decltype(params)>>::type;
@@ -65,18 +71,19 @@ void update_stress_of(const Material& m, particles::ParticleSet<D>& p, const I* 
             const std::size_t len = std::min(chunk, n - c0);
             for (std::size_t k = 0; k < len; ++k) {
               const auto i = static_cast<std::size_t>(index[c0 + k]);
-              advance_deformation<Model>(p, i, dt);
+              advance_deformation<Model>(p, i, gradient(c0 + k), dt);
               J[k] = det(p.deformation[i]);
             }
             for (std::size_t k = len; k < chunk; ++k) J[k] = 1;
             log_array(J, lj, len);
             for (std::size_t k = 0; k < len; ++k) {
-              PointState<D> s = point_state(p, static_cast<std::size_t>(index[c0 + k]));
+              PointState<D> s = point_state(p, static_cast<std::size_t>(index[c0 + k]), gradient(c0 + k));
               Model::update_with_log(params, s, J[k], lj[k]);
             }
           }
         } else {
-          for (std::size_t k = 0; k < n; ++k) update_point<Model>(params, p, static_cast<std::size_t>(index[k]), dt);
+          for (std::size_t k = 0; k < n; ++k)
+            update_point<Model>(params, p, static_cast<std::size_t>(index[k]), gradient(k), dt);
         }
       },
       m.params);

@@ -28,8 +28,8 @@ struct ParticleSet {
   Array<Vec<D>> position0;          ///< m, X (reference position)
   Array<Vec<D>> velocity;           ///< m/s, v
   Array<Mat<D>> affine;             ///< 1/s, APIC/MLS affine velocity C_p (zero for PIC/FLIP)
-  Array<Mat<D>> velocity_gradient;  ///< 1/s, L = grad v from the grid (last step); empty for MLS
-                                    ///< with USL, whose L is the affine matrix C_p
+  Array<Mat<D>> velocity_gradient;  ///< 1/s, L = grad v from the grid (USF and MUSL); empty for
+                                    ///< USL, whose G2P hands L to the stress update in a buffer
   Array<Mat<D>> deformation;        ///< F, deformation gradient
   Array<Mat<D>> stress;             ///< Pa, Cauchy stress sigma (in-plane part in 2D)
   Array<Mat<D>> domain0;            ///< m, half-domain vectors r_a^0 as columns (GIMP, CPDI only)
@@ -39,11 +39,13 @@ struct ParticleSet {
 
   /// Whether domain0 is stored (the shapes that read a particle domain: gimp, cpgimp, cpdi).
   bool keep_domain = true;
-  /// Whether velocity_gradient is stored (all but MLS with USL, where L_p = C_p is read from affine).
+  /// Whether velocity_gradient is stored (USF and MUSL; USL keeps L per G2P chunk, and with MLS
+  /// L_p = C_p is the affine matrix).
   bool keep_velocity_gradient = true;
 
   std::size_t size() const { return id.size(); }
-  /// L_p, the velocity gradient of the step (1/s).
+  /// L_p, the velocity gradient of the step (1/s), where it is stored: velocity_gradient, or else
+  /// the affine matrix (MLS with USL).
   const Mat<D>& gradient(std::size_t i) const { return velocity_gradient.empty() ? affine[i] : velocity_gradient[i]; }
   Real volume(std::size_t i) const { return volume0[i] * det(deformation[i]); }
 

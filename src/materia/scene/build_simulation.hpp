@@ -280,8 +280,8 @@ std::unique_ptr<solver::Simulation<D>> build_simulation(const Scene& s) {
   set.end_time = s.settings.end_time;
   set.time_step = s.settings.time_step;
   sim->particles.keep_domain = s.shape == ShapeKind::gimp || s.shape == ShapeKind::cpgimp || s.shape == ShapeKind::cpdi;
-  sim->particles.keep_velocity_gradient =
-      !(s.settings.transfer == transfer::Transfer::mls && s.settings.scheme == transfer::Scheme::usl);
+  // USL hands L from G2P to the fused stress update in a per-chunk buffer (transfer/g2p.hpp).
+  sim->particles.keep_velocity_gradient = s.settings.scheme != transfer::Scheme::usl;
   seed_particles(s, *sim);
   build_fields(s, *sim);
   if constexpr (D == 3) build_obstacles(s, *sim);

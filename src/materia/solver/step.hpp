@@ -152,13 +152,15 @@ void step(Simulation<D>& sim, Real dt) {
       timed(Kernel::g2p, [&] {
         each_deformable([&](auto& f) {
           std::vector<std::size_t> bad(f.blocks.bins.size(), no_problem);
-          auto stress_and_check = [&](const auto& bin, std::size_t j0, std::size_t j1) {
+          // L is the chunk's velocity gradients (L[j - j0]), or null with MLS (L = C_p).
+          auto stress_and_check = [&](const auto& bin, std::size_t j0, std::size_t j1, const Mat<D>* L) {
             const auto* order = f.blocks.order.data();
             for (std::size_t j = j0; j < j1;) {
               const int m = p.material[order[j]];
               std::size_t e = j + 1;
               while (e < j1 && p.material[order[e]] == m) ++e;
-              materials::update_stress_of(sim.materials[static_cast<std::size_t>(m)], p, order + j, e - j, dt);
+              materials::update_stress_of(sim.materials[static_cast<std::size_t>(m)], p, order + j, e - j, dt,
+                                          L ? L + (j - j0) : nullptr);
               j = e;
             }
             std::size_t& first = bad[static_cast<std::size_t>(&bin - f.blocks.bins.data())];
@@ -166,7 +168,12 @@ void step(Simulation<D>& sim, Real dt) {
               if (particle_problem(p, order[j], f.grid.geometry) != ParticleProblem::none)
                 first = std::min<std::size_t>(first, order[j]);
           };
-          transfer::g2p_velocity<D, S>(f.grid, f.blocks, p, update, dt, Advect::position, stress_and_check);
+          auto state_ahead = [&](std::size_t n) {  // what the stress update reads and writes
+            prefetch_write(p.deformation[n]);
+            prefetch_write(p.stress[n]);
+          };
+          transfer::g2p_velocity<D, S>(f.grid, f.blocks, p, update, dt, Advect::position, stress_and_check,
+                                       state_ahead);
           for (std::size_t b : bad) first_problem = std::min(first_problem, b);
         });
       });

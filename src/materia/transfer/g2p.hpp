@@ -3,7 +3,10 @@
 // particle reads only those, so bins run in parallel.
 #pragma once
 #include <algorithm>
+#include <array>
+#include <type_traits>
 
+#include "materia/core/prefetch.hpp"
 #include "materia/transfer/p2g.hpp"
 
 namespace materia::transfer {
@@ -18,23 +21,42 @@ struct StencilSums {
   Lanes<L> gradient[D]{};
 };
 
+/// Particles per chunk of a bin in a G2P pass: the work fused after the pass runs on a chunk while
+/// its particles are still in L1/L2.
+inline constexpr std::size_t g2p_chunk = 64;
+
 /// Nothing more to do for a bin after its G2P.
 struct NoBinWork {
   template <class Bin>
   void operator()(const Bin&, std::size_t, std::size_t) const {}
 };
 
+/// Nothing to do with a chunk after g2p_velocity.
+struct NoChunkWork {
+  template <class Bin, class M>
+  void operator()(const Bin&, std::size_t, std::size_t, const M*) const {}
+};
+
+/// No records to prefetch for the work after the pass.
+struct NoPrefetch {
+  void operator()(std::size_t) const {}
+};
+
 /// For every bin in parallel: copy the grid velocities the bin reaches (the nodes its P2G reached, when
 /// blocks.reached holds them) into the thread's local grid
 /// (lanes 0..D-1 velocity_new, with `old_velocity` lanes D..2D-1 velocity), then for each of its
-/// particles form the StencilSums and call body(i, sums, d0) (d0 = x_base - x_p): each call may write
-/// particle i only; after each chunk of the bin's particles order[j0 .. j1), after(bin, j0, j1),
-/// which may write those particles (work fused into the pass while they are in cache). A CPDI domain too large for its
+/// particles form the StencilSums and call body(i, k, sums, d0) (k = j - j0, the particle's place in
+/// its chunk; d0 = x_base - x_p): each call may write particle i only; after each chunk of the bin's
+/// particles order[j0 .. j1) (at most g2p_chunk of them), after(bin, j0, j1),
+/// which may write those particles (work fused into the pass while they are in cache). After
+/// body(i), prefetch(i) may ask for the records of particle i that after() will touch: they then
+/// arrive while the rest of the chunk is summed (core/prefetch.hpp). A CPDI domain too large for its
 /// stencil is reported after the loop.
-template <int D, class S, int L, bool Moments, bool Gradients, class Body, class After = NoBinWork>
+template <int D, class S, int L, bool Moments, bool Gradients, class Body, class After = NoBinWork,
+          class Prefetch = NoPrefetch>
 void for_each_particle_sums(const grid::Grid<D>& g, const grid::ParticleBlocks<D>& blocks,
-                            const particles::ParticleSet<D>& p, bool old_velocity, Body&& body,
-                            After&& after = After{}) {
+                            const particles::ParticleSet<D>& p, bool old_velocity, Body&& body, After&& after = After{},
+                            Prefetch&& prefetch = Prefetch{}) {
   using V = Lanes<L>;
   constexpr auto& offsets = StencilOffsets<D, S::width>::local;
   const std::size_t failed = grid::for_each_bin(blocks, [&](std::size_t q) {
@@ -55,9 +77,8 @@ void for_each_particle_sums(const grid::Grid<D>& g, const grid::ParticleBlocks<D
       for_each_reached_node<D>(bin, copy);
     const auto corner = LocalGrid<D>::corner(bin.coord);
     std::size_t bad = no_failure;
-    constexpr std::size_t chunk = 64;  // particles per call of after(): still in L1/L2
-    for (std::size_t j0 = bin.begin; j0 < bin.end; j0 += chunk) {
-      const std::size_t j1 = std::min(bin.end, j0 + chunk);
+    for (std::size_t j0 = bin.begin; j0 < bin.end; j0 += g2p_chunk) {
+      const std::size_t j1 = std::min(bin.end, j0 + g2p_chunk);
       for (std::size_t j = j0; j < j1; ++j) {
         const std::size_t i = blocks.order[j];
         shape::Weights<D, S> wt;
@@ -82,7 +103,8 @@ void for_each_particle_sums(const grid::Grid<D>& g, const grid::ParticleBlocks<D
                                                       for (int b = 0; b < D; ++b) sums.gradient[b] += gw[b] * r;
                                                   });
         }
-        body(i, sums, g.geometry.node_position(wt.base) - p.position[i]);
+        body(i, j - j0, sums, g.geometry.node_position(wt.base) - p.position[i]);
+        prefetch(i);
       }
       if (bad == no_failure) after(bin, j0, j1);
     }
@@ -122,16 +144,23 @@ enum class Advect { position, none };
 ///   v_p = r (v_p + sum w (v_new - v_old)) + (1 - r) sum w v_new;
 /// APIC/MLS v_p = sum w v_new and C_p = sum w v_new (x_i - x_p)^T D_p^-1 (Jiang et al. 2015, eq. 8),
 /// or C_p = sum v_new grad w^T for shapes without a constant D_p. With Advect::position also
-/// x_p += dt sum w v_new and L_p = sum v_new grad w^T (MLS: L_p = C_p).
-template <int D, class S, Transfer T, class After>
+/// x_p += dt sum w v_new. With chunk work (USL's stress update), L_p = sum v_new grad w^T of the
+/// chunk's particles is handed to after(bin, j0, j1, L) in a per-thread buffer (L[j - j0]) and not
+/// stored; with MLS, L = nullptr: L_p = C_p, read from the particles' affine matrices.
+template <int D, class S, Transfer T, class After, class Prefetch>
 void g2p_velocity_kernel(const grid::Grid<D>& g, const grid::ParticleBlocks<D>& blocks, particles::ParticleSet<D>& p,
-                         Real flip_ratio, Real dt, Advect advect, After&& after) {
+                         Real flip_ratio, Real dt, Advect advect, After&& after, Prefetch&& prefetch) {
   constexpr bool mls = uses_mls_gradient<S, T>;
+  constexpr bool hand_gradient = !mls && !std::is_same_v<std::remove_cvref_t<After>, NoChunkWork>;
+  auto chunk_gradients = []() -> Mat<D>* {
+    static thread_local std::array<Mat<D>, g2p_chunk> l;
+    return l.data();
+  };
   constexpr bool moment = is_affine(T) && HasConstantInertia<S>;  // C_p from sum w v (x_i - x_p)^T
   constexpr bool flip = T == Transfer::flip;
   constexpr int L = lane_count(flip ? 2 * D : D);
   const Real h = g.geometry.cell_size;
-  auto body = [&](std::size_t i, const StencilSums<D, L>& s, const Vec<D>& d0) {
+  auto body = [&](std::size_t i, [[maybe_unused]] std::size_t k, const StencilSums<D, L>& s, const Vec<D>& d0) {
     Vec<D> v_pic;
     for (int r = 0; r < D; ++r) v_pic[r] = s.s0[r];
     if constexpr (flip) {
@@ -141,33 +170,31 @@ void g2p_velocity_kernel(const grid::Grid<D>& g, const grid::ParticleBlocks<D>& 
     } else {
       p.velocity[i] = v_pic;
     }
-    [[maybe_unused]] Mat<D> grad_v;
-    if constexpr (!mls) grad_v = gradient_sum<D, L>(s, 0);
     if constexpr (is_affine(T)) {
       if constexpr (moment)
         p.affine[i] = (Real(1) / (S::inertia * h * h)) * first_moment<D, L>(s, d0, h, 0);
       else
-        p.affine[i] = grad_v;
+        p.affine[i] = gradient_sum<D, L>(s, 0);
     }
-    if (advect == Advect::position) {
-      p.position[i] += dt * v_pic;
-      if constexpr (mls) {
-        if (!p.velocity_gradient.empty()) p.velocity_gradient[i] = p.affine[i];  // else read from affine
-      } else {
-        p.velocity_gradient[i] = grad_v;
-      }
-    }
+    if constexpr (hand_gradient) chunk_gradients()[k] = gradient_sum<D, L>(s, 0);
+    if (advect == Advect::position) p.position[i] += dt * v_pic;
   };
-  for_each_particle_sums<D, S, L, moment, !mls>(g, blocks, p, flip, body, after);
+  auto chunk_work = [&](const auto& bin, std::size_t j0, std::size_t j1) {
+    after(bin, j0, j1, hand_gradient ? static_cast<const Mat<D>*>(chunk_gradients()) : nullptr);
+  };
+  for_each_particle_sums<D, S, L, moment, !mls>(g, blocks, p, flip, body, chunk_work, prefetch);
 }
 
-/// after(bin, j0, j1) runs on each chunk of a bin's particles once they are updated
-/// (see for_each_particle_sums).
-template <int D, class S, class After = NoBinWork>
+/// after(bin, j0, j1, L) runs on each chunk of a bin's particles once they are updated (L as in
+/// g2p_velocity_kernel), and prefetch(i) asks for the records of particle i it will touch (see
+/// for_each_particle_sums).
+template <int D, class S, class After = NoChunkWork, class Prefetch = NoPrefetch>
 void g2p_velocity(const grid::Grid<D>& g, const grid::ParticleBlocks<D>& blocks, particles::ParticleSet<D>& p,
-                  const VelocityUpdate& u, Real dt, Advect advect, After&& after = After{}) {
-  with_transfer(u.transfer,
-                [&]<Transfer T>() { g2p_velocity_kernel<D, S, T>(g, blocks, p, u.flip_ratio, dt, advect, after); });
+                  const VelocityUpdate& u, Real dt, Advect advect, After&& after = After{},
+                  Prefetch&& prefetch = Prefetch{}) {
+  with_transfer(u.transfer, [&]<Transfer T>() {
+    g2p_velocity_kernel<D, S, T>(g, blocks, p, u.flip_ratio, dt, advect, after, prefetch);
+  });
 }
 
 /// L_p = sum_i v_i grad w_ip^T from the grid velocity v (USF before the stress update, MUSL after
@@ -179,7 +206,7 @@ void g2p_velocity_gradient_kernel(const grid::Grid<D>& g, const grid::ParticleBl
   constexpr bool mls = uses_mls_gradient<S, T>;
   constexpr int L = lane_count(2 * D);  // lanes 0..D-1 velocity_new, D..2D-1 velocity
   const Real h = g.geometry.cell_size;
-  auto body = [&](std::size_t i, const StencilSums<D, L>& s, const Vec<D>& d0) {
+  auto body = [&](std::size_t i, std::size_t, const StencilSums<D, L>& s, const Vec<D>& d0) {
     if constexpr (mls)
       p.velocity_gradient[i] = (Real(1) / (S::inertia * h * h)) * first_moment<D, L>(s, d0, h, D);
     else

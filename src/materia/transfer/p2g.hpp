@@ -3,6 +3,7 @@
 // through block-local grids, so every node sum has a fixed order.
 #pragma once
 #include "materia/core/error.hpp"
+#include "materia/core/prefetch.hpp"
 #include "materia/grid/grid.hpp"
 #include "materia/grid/particle_blocks.hpp"
 #include "materia/particles/particle_set.hpp"
@@ -124,6 +125,14 @@ void p2g_kernel(const particles::ParticleSet<D>& p, grid::ParticleBlocks<D>& blo
     std::size_t bad = no_failure;
     for (std::size_t j = bin.begin; j < bin.end; ++j) {
       const std::size_t i = blocks.order[j];
+      if (j + prefetch_distance < bin.end) {  // the records read a few particles ahead (core/prefetch.hpp)
+        const std::size_t n = blocks.order[j + prefetch_distance];
+        if constexpr (force) {
+          prefetch_read(p.deformation[n]);
+          prefetch_read(p.stress[n]);
+        }
+        if constexpr (momentum && is_affine(T)) prefetch_read(p.affine[n]);
+      }
       shape::Weights<D, S> wt;
       if (!particle_weights<D, S>(p, i, g.geometry, wt)) {
         bad = std::min(bad, i);
