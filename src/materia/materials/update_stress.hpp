@@ -5,6 +5,7 @@
 #include <limits>
 #include <type_traits>
 
+#include "materia/core/prefetch.hpp"
 #include "materia/core/vector_math.hpp"
 #include "materia/materials/material.hpp"
 #include "materia/particles/particle_set.hpp"
@@ -71,6 +72,11 @@ void update_stress_of(const Material& m, particles::ParticleSet<D>& p, const I* 
             const std::size_t len = std::min(chunk, n - c0);
             for (std::size_t k = 0; k < len; ++k) {
               const auto i = static_cast<std::size_t>(index[c0 + k]);
+              if (c0 + k + 4 < n) {  // the state four particles ahead (core/prefetch.hpp)
+                const auto ahead = static_cast<std::size_t>(index[c0 + k + 4]);
+                prefetch_write(p.deformation[ahead]);
+                prefetch_write(p.stress[ahead]);
+              }
               advance_deformation<Model>(p, i, gradient(c0 + k), dt);
               J[k] = det(p.deformation[i]);
             }
