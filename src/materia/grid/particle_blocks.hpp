@@ -112,19 +112,29 @@ void bin_particles(const GridGeometry<D>& geo, const std::vector<Vec<D>, A>& x, 
     auto& runs = b.runs[static_cast<std::size_t>(t)];
     runs.clear();
     const std::size_t j0 = share(t), j1 = share(t + 1);
-    for (std::size_t j = j0; j < j1; ++j) {
-      const std::size_t i = first + j;
-      std::uint32_t k = 0;
-      for (int a = 0; a < D; ++a) {
-        const Real c = std::floor((x[i][a] - geo.origin[a]) * inv_h);
-        const int cell = static_cast<int>(std::clamp(c, Real(0), Real(geo.cells[static_cast<std::size_t>(a)] - 1)));
-        k = k * static_cast<std::uint32_t>(b.blocks[static_cast<std::size_t>(a)]) +
-            static_cast<std::uint32_t>(cell / B);
+    // The keys of a batch first, in a loop without branches that the compiler vectorises, then
+    // the runs of equal keys.
+    constexpr std::size_t batch = 256;
+    std::uint32_t keys[batch];
+    for (std::size_t jb = j0; jb < j1; jb += batch) {
+      const std::size_t len = std::min(batch, j1 - jb);
+      for (std::size_t l = 0; l < len; ++l) {
+        const std::size_t i = first + jb + l;
+        std::uint32_t k = 0;
+        for (int a = 0; a < D; ++a) {
+          const Real c = std::floor((x[i][a] - geo.origin[a]) * inv_h);
+          const auto cell =
+              static_cast<std::uint32_t>(std::clamp(c, Real(0), Real(geo.cells[static_cast<std::size_t>(a)] - 1)));
+          k = k * static_cast<std::uint32_t>(b.blocks[static_cast<std::size_t>(a)]) + cell / B;
+        }
+        keys[l] = k;
       }
-      if (!runs.empty() && runs.back().key == k)
-        ++runs.back().length;
-      else
-        runs.push_back(Run{k, static_cast<std::uint32_t>(j), 1, 0});
+      for (std::size_t l = 0; l < len; ++l) {
+        if (!runs.empty() && runs.back().key == keys[l])
+          ++runs.back().length;
+        else
+          runs.push_back(Run{keys[l], static_cast<std::uint32_t>(jb + l), 1, 0});
+      }
     }
   }
   b.touched.clear();
