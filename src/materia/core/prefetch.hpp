@@ -18,20 +18,24 @@ namespace materia {
 /// How many particles ahead (in bin order) P2G prefetches.
 inline constexpr std::size_t prefetch_distance = 8;
 
+/// Every cache line of x; Write = 1 for lines about to be written.
+template <int Write, class T>
+inline void prefetch_lines(const T& x) {
+  const auto first = reinterpret_cast<std::uintptr_t>(&x) & ~std::uintptr_t{63};
+  for (auto a = first; a < reinterpret_cast<std::uintptr_t>(&x) + sizeof(T); a += 64)
+    __builtin_prefetch(reinterpret_cast<const void*>(a), Write);
+}
+
 /// Every cache line of x, for reading.
 template <class T>
 inline void prefetch_read(const T& x) {
-  const auto first = reinterpret_cast<std::uintptr_t>(&x) & ~std::uintptr_t{63};
-  for (auto a = first; a < reinterpret_cast<std::uintptr_t>(&x) + sizeof(T); a += 64)
-    __builtin_prefetch(reinterpret_cast<const void*>(a), 0);
+  prefetch_lines<0>(x);
 }
 
 /// Every cache line of x, for writing (read-modify-write or a full overwrite).
 template <class T>
 inline void prefetch_write(const T& x) {
-  const auto first = reinterpret_cast<std::uintptr_t>(&x) & ~std::uintptr_t{63};
-  for (auto a = first; a < reinterpret_cast<std::uintptr_t>(&x) + sizeof(T); a += 64)
-    __builtin_prefetch(reinterpret_cast<const void*>(a), 1);
+  prefetch_lines<1>(x);
 }
 
 }  // namespace materia

@@ -170,13 +170,15 @@ void g2p_velocity_kernel(const grid::Grid<D>& g, const grid::ParticleBlocks<D>& 
     } else {
       p.velocity[i] = v_pic;
     }
+    if constexpr (hand_gradient) chunk_gradients()[k] = gradient_sum<D, L>(s, 0);
     if constexpr (is_affine(T)) {
       if constexpr (moment)
         p.affine[i] = (Real(1) / (S::inertia * h * h)) * first_moment<D, L>(s, d0, h, 0);
+      else if constexpr (hand_gradient)
+        p.affine[i] = chunk_gradients()[k];  // C_p = L_p, formed once
       else
         p.affine[i] = gradient_sum<D, L>(s, 0);
     }
-    if constexpr (hand_gradient) chunk_gradients()[k] = gradient_sum<D, L>(s, 0);
     if (advect == Advect::position) p.position[i] += dt * v_pic;
   };
   auto chunk_work = [&](const auto& bin, std::size_t j0, std::size_t j1) {
