@@ -3,6 +3,7 @@
 // overrides change the loaded values and cannot invent keys.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <regex>
 #include <sstream>
 #include <variant>
@@ -256,8 +257,11 @@ TEST_F(SceneLoad, SeedingFollowsTheLattice) {
   const auto s = load(minimal_scene);
   const auto sim = scene::build_simulation<2>(s);
   ASSERT_EQ(sim->particles.size(), 36u);
+  // Every id once (the arrays are stored by block and stencil base, solver::sort_particles).
+  std::vector<materia::Index> ids(sim->particles.id.begin(), sim->particles.id.end());
+  std::sort(ids.begin(), ids.end());
+  for (std::size_t i = 0; i < ids.size(); ++i) EXPECT_EQ(ids[i], static_cast<materia::Index>(i));
   for (std::size_t i = 0; i < sim->particles.size(); ++i) {
-    EXPECT_EQ(sim->particles.id[i], static_cast<materia::Index>(i));
     EXPECT_NEAR(sim->particles.volume0[i], 0.0025, 1e-15);
     EXPECT_NEAR(sim->particles.mass[i], 7800.0 * 0.0025, 1e-12);
     for (int a = 0; a < 2; ++a) {

@@ -37,7 +37,8 @@ struct NodeBox {
 /// block; the non-empty blocks ("bins") in ascending block order; and the bins of each of the 2^D
 /// colours (block coordinates' parities).
 ///
-/// A particle in cell c reaches the nodes c - 2 .. c + 3 (every stencil here; CPDI is checked), so
+/// A particle binned in cell c (bin_particles) reaches the nodes c - 2 .. c + 3 (every stencil here;
+/// CPDI is checked), so
 /// with node coordinates g = i + ghost_layers a particle block b reaches only the grid blocks b and
 /// b + 1 in each direction (Grid: 8 nodes per block). Two bins of one colour, 2B = 16 cells
 /// apart, never reach the same grid block: the bins of one colour scatter concurrently, and each
@@ -83,9 +84,13 @@ struct ParticleBlocks {
 /// the same for any thread count: a bin's particles in ascending index. The per-block counts are
 /// reset after use, so no pass touches every block of a large, mostly empty domain. `order` holds
 /// the particle indices themselves.
+///
+/// A particle is binned by the cell floor(x / h - shift) (clamped to the grid): shift = 0.5 bins the
+/// shapes of width 3 by the cell of their stencil base, so the particles that share a base share a
+/// bin (sort_bins_by_base). Their stencils still reach only the bin's 2^D grid blocks.
 template <int D, class A>
 void bin_particles(const GridGeometry<D>& geo, const std::vector<Vec<D>, A>& x, ParticleBlocks<D>& b,
-                   std::size_t first = 0, std::size_t last = static_cast<std::size_t>(-1)) {
+                   std::size_t first = 0, std::size_t last = static_cast<std::size_t>(-1), Real shift = 0) {
   using Run = typename ParticleBlocks<D>::Run;
   last = std::min(last, x.size());
   first = std::min(first, last);
@@ -122,7 +127,7 @@ void bin_particles(const GridGeometry<D>& geo, const std::vector<Vec<D>, A>& x, 
         const std::size_t i = first + jb + l;
         std::uint32_t k = 0;
         for (int a = 0; a < D; ++a) {
-          const Real c = std::floor((x[i][a] - geo.origin[a]) * inv_h);
+          const Real c = std::floor((x[i][a] - geo.origin[a]) * inv_h - shift);
           const auto cell =
               static_cast<std::uint32_t>(std::clamp(c, Real(0), Real(geo.cells[static_cast<std::size_t>(a)] - 1)));
           k = k * static_cast<std::uint32_t>(b.blocks[static_cast<std::size_t>(a)]) + cell / B;
@@ -178,6 +183,44 @@ void bin_particles(const GridGeometry<D>& geo, const std::vector<Vec<D>, A>& x, 
     int colour = 0;
     for (int a = 0; a < D; ++a) colour |= (b.bins[q].coord[static_cast<std::size_t>(a)] & 1) << a;
     b.coloured[static_cast<std::size_t>(colour)].push_back(static_cast<std::uint32_t>(q));
+  }
+}
+
+/// Sort each bin's particles by the cell of their stencil base, floor(x / h - shift) (shift 0.5 for
+/// the shapes of width 3, whose base is the node below x - h/2; 0 for the others), keeping
+/// ascending index among equal cells (a counting sort per bin). The reordering that follows
+/// (solver::sort_particles) then stores the particles that share a stencil base next to each other,
+/// and G2P sums them as one group (transfer/group_sums.hpp). Which order a bin's particles have
+/// changes the P2G sums' order, never whether they are the same for any thread count.
+template <int D, class A>
+void sort_bins_by_base(const GridGeometry<D>& geo, const std::vector<Vec<D>, A>& x, Real shift, ParticleBlocks<D>& b) {
+  constexpr int B = ParticleBlocks<D>::block_cells;
+  constexpr int span = B + 4;  // bases from the bin's first cell - 2 to its last + 2
+  constexpr int keys = grid::ipow_int(span, D);
+  const Real inv_h = Real(1) / geo.cell_size;
+  const auto nb = static_cast<std::ptrdiff_t>(b.bins.size());
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::ptrdiff_t q = 0; q < nb; ++q) {
+    const auto& bin = b.bins[static_cast<std::size_t>(q)];
+    static thread_local std::vector<std::uint32_t> count, key, sorted;
+    count.assign(keys + 1, 0);
+    const std::size_t n = bin.end - bin.begin;
+    key.resize(n);
+    sorted.resize(n);
+    for (std::size_t j = 0; j < n; ++j) {
+      const auto& xi = x[b.order[bin.begin + j]];
+      int k = 0;
+      for (int a = 0; a < D; ++a) {
+        const int c = static_cast<int>(std::floor((xi[a] - geo.origin[a]) * inv_h - shift)) -
+                      bin.coord[static_cast<std::size_t>(a)] * B + 2;
+        k = k * span + std::clamp(c, 0, span - 1);
+      }
+      key[j] = static_cast<std::uint32_t>(k);
+      ++count[static_cast<std::size_t>(k) + 1];
+    }
+    for (int k = 0; k < keys; ++k) count[static_cast<std::size_t>(k) + 1] += count[static_cast<std::size_t>(k)];
+    for (std::size_t j = 0; j < n; ++j) sorted[count[key[j]]++] = b.order[bin.begin + j];
+    std::copy(sorted.begin(), sorted.end(), b.order.begin() + static_cast<std::ptrdiff_t>(bin.begin));
   }
 }
 

@@ -27,10 +27,10 @@ struct VelocityField {
   std::size_t particles() const { return end - begin; }
 };
 
-/// Bin each field's particles by block (every step).
+/// Bin each field's particles by block (every step), by the cell floor(x / h - shift).
 template <int D, class A>
-void bin_fields(std::vector<VelocityField<D>>& fields, const std::vector<Vec<D>, A>& x) {
-  for (auto& f : fields) bin_particles(f.grid.geometry, x, f.blocks, f.begin, f.end);
+void bin_fields(std::vector<VelocityField<D>>& fields, const std::vector<Vec<D>, A>& x, Real shift = 0) {
+  for (auto& f : fields) bin_particles(f.grid.geometry, x, f.blocks, f.begin, f.end, shift);
 }
 
 /// True when every field's particles are already in block order.

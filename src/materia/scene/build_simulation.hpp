@@ -286,6 +286,8 @@ std::unique_ptr<solver::Simulation<D>> build_simulation(const Scene& s) {
   build_fields(s, *sim);
   if constexpr (D == 3) build_obstacles(s, *sim);
   sim->groups = solver::group_by_material(*sim);
+  // The stencil base of the shapes of width 3 is the node below x - h/2 (shape/kernels_1d.hpp).
+  sim->base_shift = s.shape == ShapeKind::bspline2 || s.shape == ShapeKind::gimp ? Real(0.5) : Real(0);
   solver::sort_particles(*sim);  // in grid-block order from the start (step 0 reorders)
   sim->timers = KernelTimers{};  // the timers count the steps only
   sim->walls = [&s](Real t) { return walls_at<D>(s, t); };

@@ -14,12 +14,18 @@ struct Linear {
   static constexpr const char* name = "linear";
   /// lp: particle half-length in cells (unused).
   static void weights(Real xi, Real /*lp*/, int& base, Real* w, Real* dw) {
-    base = static_cast<int>(std::floor(xi));
-    const Real f = xi - base;
-    w[0] = 1 - f;
+    base = base_of(xi);
+    weights_of_fraction(xi - base, w, dw);
+  }
+  /// The stencil base: the node below xi.
+  static int base_of(Real xi) { return static_cast<int>(std::floor(xi)); }
+  /// The weights from f = xi - base in [0, 1), for a Real or a vector of them (transfer/group_sums.hpp).
+  template <class T>
+  static void weights_of_fraction(T f, T* w, T* dw) {
+    w[0] = Real(1) - f;
     w[1] = f;
-    dw[0] = -1;
-    dw[1] = 1;
+    dw[0] = T{} - Real(1);
+    dw[1] = T{} + Real(1);
   }
 };
 
@@ -91,13 +97,20 @@ struct BSpline2 {
   /// APIC inertia tensor D_p = h^2 / 4 I (Jiang et al. 2015), in cells^2.
   static constexpr Real inertia = Real(0.25);
   static void weights(Real xi, Real /*lp*/, int& base, Real* w, Real* dw) {
-    base = static_cast<int>(std::floor(xi - Real(0.5)));
-    const Real f = xi - base;  // in [0.5, 1.5): distances f, f - 1, f - 2 to the three nodes
+    base = base_of(xi);
+    weights_of_fraction(xi - base, w, dw);
+  }
+  /// The stencil base: the node below xi - 1/2.
+  static int base_of(Real xi) { return static_cast<int>(std::floor(xi - Real(0.5))); }
+  /// The weights from f = xi - base in [0.5, 1.5) (distances f, f - 1, f - 2 to the three nodes),
+  /// for a Real or a vector of them (transfer/group_sums.hpp).
+  template <class T>
+  static void weights_of_fraction(T f, T* w, T* dw) {
     w[0] = Real(0.5) * (Real(1.5) - f) * (Real(1.5) - f);
-    w[1] = Real(0.75) - (f - 1) * (f - 1);
+    w[1] = Real(0.75) - (f - Real(1)) * (f - Real(1));
     w[2] = Real(0.5) * (f - Real(0.5)) * (f - Real(0.5));
     dw[0] = f - Real(1.5);
-    dw[1] = -2 * (f - 1);
+    dw[1] = Real(-2) * (f - Real(1));
     dw[2] = f - Real(0.5);
   }
 };

@@ -40,6 +40,9 @@ struct Simulation {
   particles::ParticleSet<D> particles;
   /// Steps between reorderings of the particle arrays by block (binning itself runs every step).
   long sort_interval = 16;
+  /// Within a block the reordering sorts the particles by the cell floor(x / h - base_shift) of
+  /// their stencil base: 0.5 for the shapes of width 3 (bspline2, GIMP), 0 otherwise.
+  Real base_shift = 0;
   KernelTimers timers;                  ///< wall time per kernel of the step
   std::vector<std::byte> sort_scratch;  ///< kept between reorderings
   std::vector<std::uint32_t> sort_order;
@@ -90,12 +93,14 @@ std::vector<materials::MaterialGroup> group_by_material(const Simulation<D>& sim
 }
 
 /// Bin each field's particles by grid block; every sort_interval steps also reorder the particle
-/// arrays in block order within each field (ids are kept; outputs are written in id order), so that
-/// each block's particles lie contiguous in memory.
+/// arrays in block order within each field, and by stencil base within a block (ids are kept;
+/// outputs are written in id order), so that each block's particles lie contiguous in memory and
+/// the particles that share a stencil base lie next to each other.
 template <int D>
 void sort_particles(Simulation<D>& sim) {
-  grid::bin_fields(sim.fields, sim.particles.position);
+  grid::bin_fields(sim.fields, sim.particles.position, sim.base_shift);
   if (sim.sort_interval <= 0 || sim.step % sim.sort_interval != 0) return;
+  for (auto& f : sim.fields) grid::sort_bins_by_base(f.grid.geometry, sim.particles.position, sim.base_shift, f.blocks);
   if (grid::fields_in_block_order(sim.fields)) return;
   ScopedTimer t(sim.timers, Kernel::reorder);
   grid::block_order(sim.fields, sim.sort_order);

@@ -6,7 +6,10 @@
 #include <array>
 #include <type_traits>
 
+#include <cstring>
+
 #include "materia/core/prefetch.hpp"
+#include "materia/transfer/group_sums.hpp"
 #include "materia/transfer/p2g.hpp"
 
 namespace materia::transfer {
@@ -52,7 +55,13 @@ struct NoPrefetch {
 /// body(i), prefetch(i) may ask for the records of particle i that after() will touch: they then
 /// arrive while the rest of the chunk is summed (core/prefetch.hpp). A CPDI domain too large for its
 /// stencil is reported after the loop.
-template <int D, class S, int L, bool Moments, bool Gradients, class Body, class After = NoBinWork,
+///
+/// The records' lanes 0 .. U - 1 are summed (s0), and the moments and gradients of lanes F .. F + D - 1
+/// (other lanes of the sums are left zero). With the shapes that allow it (groups_particles: linear,
+/// bspline2), consecutive particles of a chunk that share their stencil base are summed as one
+/// group, a particle per vector lane (group_sums.hpp); the reordering keeps the particles of a
+/// block sorted by stencil base (solver::sort_particles), so that most groups are full.
+template <int D, class S, int L, bool Moments, bool Gradients, int U, int F, class Body, class After = NoBinWork,
           class Prefetch = NoPrefetch>
 void for_each_particle_sums(const grid::Grid<D>& g, const grid::ParticleBlocks<D>& blocks,
                             const particles::ParticleSet<D>& p, bool old_velocity, Body&& body, After&& after = After{},
@@ -77,6 +86,69 @@ void for_each_particle_sums(const grid::Grid<D>& g, const grid::ParticleBlocks<D
       for_each_reached_node<D>(bin, copy);
     const auto corner = LocalGrid<D>::corner(bin.coord);
     std::size_t bad = no_failure;
+    if constexpr (groups_particles<S>) {
+      // Per chunk, first the groups: runs of up to group_lanes consecutive particles with the same
+      // stencil base, their positions stored lane by lane; then per group the weights and sums,
+      // a particle per lane, and body() for each member in order. The positions are stored a
+      // whole chunk before they are read as vectors, so the loads do not wait on the stores.
+      constexpr std::size_t max_groups = g2p_chunk;
+      static thread_local std::vector<GroupPositions<D>> positions(max_groups);
+      const Real inv_h = Real(1) / g.geometry.cell_size;
+      for (std::size_t j0 = bin.begin; j0 < bin.end; j0 += g2p_chunk) {
+        const std::size_t j1 = std::min(bin.end, j0 + g2p_chunk);
+        std::array<int, D> base[max_groups];
+        std::uint8_t size[max_groups];
+        std::size_t groups = 0;
+        for (std::size_t j = j0; j < j1; ++j) {
+          const std::size_t i = blocks.order[j];
+          std::array<int, D> bi;
+          for (int a = 0; a < D; ++a)
+            bi[static_cast<std::size_t>(a)] = S::base_of((p.position[i][a] - g.geometry.origin[a]) * inv_h);
+          if (groups == 0 || size[groups - 1] == group_lanes || bi != base[groups - 1]) {
+            base[groups] = bi;
+            size[groups++] = 0;
+          }
+          const int l = size[groups - 1]++;
+          for (int a = 0; a < D; ++a) positions[groups - 1].x[a][l] = p.position[i][a];
+        }
+        std::size_t j = j0;
+        for (std::size_t q = 0; q < groups; ++q) {
+          const int n = size[q];
+          GroupWeights<D, S::width> gw;
+          for (int a = 0; a < D; ++a) {
+            Real* xa = positions[q].x[a];
+            for (int l = n; l < group_lanes; ++l) xa[l] = xa[0];  // unused lanes: any valid position
+            GroupLanes f;
+            std::memcpy(&f, xa, sizeof f);
+            f = (f - g.geometry.origin[a]) * inv_h - static_cast<Real>(base[q][static_cast<std::size_t>(a)]);
+            S::weights_of_fraction(f, gw.w[a], gw.dw[a]);
+            for (int o = 0; o < S::width; ++o) gw.dw[a][o] *= inv_h;
+          }
+          GroupLanes s0[U], moment[D][D], gradient[D][D];
+          group_sums<D, S::width, L, U, D, F, Moments, Gradients>(gw, lg.data() + LocalGrid<D>::index(base[q], corner),
+                                                                  s0, moment, gradient);
+          GroupSumsOut<D, U, D> out;
+          std::memcpy(out.s0, s0, sizeof(out.s0));
+          if constexpr (Moments) std::memcpy(out.moment, moment, sizeof(out.moment));
+          if constexpr (Gradients) std::memcpy(out.gradient, gradient, sizeof(out.gradient));
+          const Vec<D> xb = g.geometry.node_position(base[q]);
+          for (int l = 0; l < n; ++l, ++j) {
+            const std::size_t i = blocks.order[j];
+            StencilSums<D, L> sums;
+            for (int r = 0; r < U; ++r) sums.s0[r] = out.s0[r][l];
+            for (int b = 0; b < D; ++b)
+              for (int r = 0; r < D; ++r) {
+                if constexpr (Moments) sums.moment[b][F + r] = out.moment[b][r][l];
+                if constexpr (Gradients) sums.gradient[b][F + r] = out.gradient[b][r][l];
+              }
+            body(i, j - j0, sums, xb - p.position[i]);
+            prefetch(i);
+          }
+        }
+        after(bin, j0, j1);
+      }
+      return bad;
+    }
     for (std::size_t j0 = bin.begin; j0 < bin.end; j0 += g2p_chunk) {
       const std::size_t j1 = std::min(bin.end, j0 + g2p_chunk);
       for (std::size_t j = j0; j < j1; ++j) {
@@ -184,7 +256,7 @@ void g2p_velocity_kernel(const grid::Grid<D>& g, const grid::ParticleBlocks<D>& 
   auto chunk_work = [&](const auto& bin, std::size_t j0, std::size_t j1) {
     after(bin, j0, j1, hand_gradient ? static_cast<const Mat<D>*>(chunk_gradients()) : nullptr);
   };
-  for_each_particle_sums<D, S, L, moment, !mls>(g, blocks, p, flip, body, chunk_work, prefetch);
+  for_each_particle_sums<D, S, L, moment, !mls, flip ? 2 * D : D, 0>(g, blocks, p, flip, body, chunk_work, prefetch);
 }
 
 /// after(bin, j0, j1, L) runs on each chunk of a bin's particles once they are updated (L as in
@@ -216,7 +288,7 @@ void g2p_velocity_gradient_kernel(const grid::Grid<D>& g, const grid::ParticleBl
     if (advect == Advect::position)
       for (int r = 0; r < D; ++r) p.position[i][r] += dt * s.s0[r];
   };
-  for_each_particle_sums<D, S, L, mls, !mls>(g, blocks, p, true, body);
+  for_each_particle_sums<D, S, L, mls, !mls, 2 * D, D>(g, blocks, p, true, body);
 }
 
 template <int D, class S>
