@@ -23,3 +23,11 @@ inline constexpr const char* precision_name = "double";
 using Index = std::int64_t;
 
 }  // namespace materia
+
+/// Before a loop the compiler must not vectorise (clang; g++ 12 has no such pragma and is left to
+/// its cost model).
+#if defined(__clang__)
+#define MATERIA_SCALAR_LOOP _Pragma("clang loop vectorize(disable)")
+#else
+#define MATERIA_SCALAR_LOOP
+#endif

@@ -203,10 +203,9 @@ void sort_bins_by_base(const GridGeometry<D>& geo, const std::vector<Vec<D>, A>&
   for (std::ptrdiff_t q = 0; q < nb; ++q) {
     const auto& bin = b.bins[static_cast<std::size_t>(q)];
     static thread_local std::vector<std::uint32_t> count, key, sorted;
-    count.assign(keys + 1, 0);
     const std::size_t n = bin.end - bin.begin;
     key.resize(n);
-    sorted.resize(n);
+    bool in_order = true;
     for (std::size_t j = 0; j < n; ++j) {
       const auto& xi = x[b.order[bin.begin + j]];
       int k = 0;
@@ -216,8 +215,12 @@ void sort_bins_by_base(const GridGeometry<D>& geo, const std::vector<Vec<D>, A>&
         k = k * span + std::clamp(c, 0, span - 1);
       }
       key[j] = static_cast<std::uint32_t>(k);
-      ++count[static_cast<std::size_t>(k) + 1];
+      in_order = in_order && (j == 0 || key[j - 1] <= key[j]);
     }
+    if (in_order) continue;  // the bin's particles (ascending index) are sorted already
+    count.assign(keys + 1, 0);
+    sorted.resize(n);
+    for (std::size_t j = 0; j < n; ++j) ++count[static_cast<std::size_t>(key[j]) + 1];
     for (int k = 0; k < keys; ++k) count[static_cast<std::size_t>(k) + 1] += count[static_cast<std::size_t>(k)];
     for (std::size_t j = 0; j < n; ++j) sorted[count[key[j]]++] = b.order[bin.begin + j];
     std::copy(sorted.begin(), sorted.end(), b.order.begin() + static_cast<std::ptrdiff_t>(bin.begin));

@@ -37,6 +37,25 @@ ParticleProblem particle_problem(const particles::ParticleSet<D>& p, std::size_t
   return ParticleProblem::none;
 }
 
+/// True when particle i has none of the problems of particle_problem (the same tests without
+/// branches, for the checks fused into the kernels; `upper` = geo.upper(), formed once by the
+/// caller). particle_problem then names the problem of the particle reported.
+template <int D>
+[[gnu::always_inline]] inline bool particle_is_valid(const particles::ParticleSet<D>& p, std::size_t i,
+                                                     const grid::GridGeometry<D>& geo, const Vec<D>& upper) {
+  Real motion = 0, stress = 0;
+  int outside = 0;
+  for (int a = 0; a < D; ++a) {
+    const Real x = p.position[i][a];
+    motion += std::abs(x) + std::abs(p.velocity[i][a]);
+    outside += static_cast<int>(!(x >= geo.origin[a])) + static_cast<int>(!(x <= upper[a]));
+  }
+  for (Real s : p.stress[i].c) stress += std::abs(s);
+  const bool finite = std::isfinite(motion) && std::isfinite(stress);
+  const bool positive = det(p.deformation[i]) > 0;
+  return finite && positive && outside == 0;
+}
+
 /// The message for a problem of particle i.
 template <int D>
 std::string describe(ParticleProblem problem, const particles::ParticleSet<D>& p, std::size_t i,

@@ -152,6 +152,7 @@ void step(Simulation<D>& sim, Real dt) {
       timed(Kernel::g2p, [&] {
         each_deformable([&](auto& f) {
           std::vector<std::size_t> bad(f.blocks.bins.size(), no_problem);
+          const Vec<D> upper = f.grid.geometry.upper();
           // L is the chunk's velocity gradients (L[j - j0]), or null with MLS (L = C_p).
           auto stress_and_check = [&](const auto& bin, std::size_t j0, std::size_t j1, const Mat<D>* L) {
             const auto* order = f.blocks.order.data();
@@ -164,9 +165,14 @@ void step(Simulation<D>& sim, Real dt) {
               j = e;
             }
             std::size_t& first = bad[static_cast<std::size_t>(&bin - f.blocks.bins.data())];
-            for (std::size_t j = j0; j < j1; ++j)
-              if (particle_problem(p, order[j], f.grid.geometry) != ParticleProblem::none)
-                first = std::min<std::size_t>(first, order[j]);
+            bool valid = true;
+            // Kept scalar: clang vectorises this loop with gathers, slower than the scalar loop here.
+            MATERIA_SCALAR_LOOP
+            for (std::size_t j = j0; j < j1; ++j) valid &= particle_is_valid(p, order[j], f.grid.geometry, upper);
+            if (!valid)
+              for (std::size_t j = j0; j < j1; ++j)
+                if (!particle_is_valid(p, order[j], f.grid.geometry, upper))
+                  first = std::min<std::size_t>(first, order[j]);
           };
           auto state_ahead = [&](std::size_t n) {  // what the stress update reads and writes
             prefetch_write(p.deformation[n]);

@@ -87,39 +87,44 @@ void for_each_particle_sums(const grid::Grid<D>& g, const grid::ParticleBlocks<D
     const auto corner = LocalGrid<D>::corner(bin.coord);
     std::size_t bad = no_failure;
     if constexpr (groups_particles<S>) {
-      // Per chunk, first the groups: runs of up to group_lanes consecutive particles with the same
-      // stencil base, their positions stored lane by lane; then per group the weights and sums,
-      // a particle per lane, and body() for each member in order. The positions are stored a
-      // whole chunk before they are read as vectors, so the loads do not wait on the stores.
+      // Per chunk, three passes: the groups (runs of up to group_lanes consecutive particles with
+      // the same stencil base), their positions stored lane by lane; per group the weights and
+      // sums, a particle per lane, stored lane by lane; then body() for each particle in order.
+      // Each pass reads what the one before stored a whole chunk earlier, so no load waits on a
+      // store still in flight. Unused lanes of a group hold stale positions: the lanes are
+      // independent, and those sums are never read.
       constexpr std::size_t max_groups = g2p_chunk;
+      using Out = GroupSumsOut<D, U, D>;
       static thread_local std::vector<GroupPositions<D>> positions(max_groups);
+      static thread_local std::vector<Out> out(max_groups);
       const Real inv_h = Real(1) / g.geometry.cell_size;
       for (std::size_t j0 = bin.begin; j0 < bin.end; j0 += g2p_chunk) {
         const std::size_t j1 = std::min(bin.end, j0 + g2p_chunk);
         std::array<int, D> base[max_groups];
         std::uint8_t size[max_groups];
         std::size_t groups = 0;
+        std::array<int, D> current{};
+        int filled = group_lanes;
         for (std::size_t j = j0; j < j1; ++j) {
           const std::size_t i = blocks.order[j];
           std::array<int, D> bi;
           for (int a = 0; a < D; ++a)
             bi[static_cast<std::size_t>(a)] = S::base_of((p.position[i][a] - g.geometry.origin[a]) * inv_h);
-          if (groups == 0 || size[groups - 1] == group_lanes || bi != base[groups - 1]) {
-            base[groups] = bi;
-            size[groups++] = 0;
+          if (filled == group_lanes || bi != current) {
+            if (groups > 0) size[groups - 1] = static_cast<std::uint8_t>(filled);
+            current = bi;
+            base[groups++] = bi;
+            filled = 0;
           }
-          const int l = size[groups - 1]++;
-          for (int a = 0; a < D; ++a) positions[groups - 1].x[a][l] = p.position[i][a];
+          for (int a = 0; a < D; ++a) positions[groups - 1].x[a][filled] = p.position[i][a];
+          ++filled;
         }
-        std::size_t j = j0;
+        if (groups > 0) size[groups - 1] = static_cast<std::uint8_t>(filled);
         for (std::size_t q = 0; q < groups; ++q) {
-          const int n = size[q];
           GroupWeights<D, S::width> gw;
           for (int a = 0; a < D; ++a) {
-            Real* xa = positions[q].x[a];
-            for (int l = n; l < group_lanes; ++l) xa[l] = xa[0];  // unused lanes: any valid position
             GroupLanes f;
-            std::memcpy(&f, xa, sizeof f);
+            std::memcpy(&f, positions[q].x[a], sizeof f);
             f = (f - g.geometry.origin[a]) * inv_h - static_cast<Real>(base[q][static_cast<std::size_t>(a)]);
             S::weights_of_fraction(f, gw.w[a], gw.dw[a]);
             for (int o = 0; o < S::width; ++o) gw.dw[a][o] *= inv_h;
@@ -127,19 +132,22 @@ void for_each_particle_sums(const grid::Grid<D>& g, const grid::ParticleBlocks<D
           GroupLanes s0[U], moment[D][D], gradient[D][D];
           group_sums<D, S::width, L, U, D, F, Moments, Gradients>(gw, lg.data() + LocalGrid<D>::index(base[q], corner),
                                                                   s0, moment, gradient);
-          GroupSumsOut<D, U, D> out;
-          std::memcpy(out.s0, s0, sizeof(out.s0));
-          if constexpr (Moments) std::memcpy(out.moment, moment, sizeof(out.moment));
-          if constexpr (Gradients) std::memcpy(out.gradient, gradient, sizeof(out.gradient));
+          std::memcpy(out[q].s0, s0, sizeof(out[q].s0));
+          if constexpr (Moments) std::memcpy(out[q].moment, moment, sizeof(out[q].moment));
+          if constexpr (Gradients) std::memcpy(out[q].gradient, gradient, sizeof(out[q].gradient));
+        }
+        std::size_t j = j0;
+        for (std::size_t q = 0; q < groups; ++q) {
+          const Out& o = out[q];
           const Vec<D> xb = g.geometry.node_position(base[q]);
-          for (int l = 0; l < n; ++l, ++j) {
+          for (int l = 0; l < size[q]; ++l, ++j) {
             const std::size_t i = blocks.order[j];
             StencilSums<D, L> sums;
-            for (int r = 0; r < U; ++r) sums.s0[r] = out.s0[r][l];
+            for (int r = 0; r < U; ++r) sums.s0[r] = o.s0[r][l];
             for (int b = 0; b < D; ++b)
               for (int r = 0; r < D; ++r) {
-                if constexpr (Moments) sums.moment[b][F + r] = out.moment[b][r][l];
-                if constexpr (Gradients) sums.gradient[b][F + r] = out.gradient[b][r][l];
+                if constexpr (Moments) sums.moment[b][F + r] = o.moment[b][r][l];
+                if constexpr (Gradients) sums.gradient[b][F + r] = o.gradient[b][r][l];
               }
             body(i, j - j0, sums, xb - p.position[i]);
             prefetch(i);

@@ -27,8 +27,8 @@ inline constexpr int group_lanes = 64 / static_cast<int>(sizeof(Real));
 using GroupLanes = Lanes<group_lanes>;
 
 /// The 1D weights (and derivatives, 1/m) of a group's particles, lane l = the group's l-th particle.
-/// The lanes are independent: a group of fewer particles fills its unused lanes with a copy of
-/// lane 0, and their sums are not read.
+/// The lanes are independent: a group of fewer particles leaves whatever its unused lanes hold
+/// (finite stale values), and their sums are not read.
 template <int D, int W>
 struct GroupWeights {
   GroupLanes w[D][W];
