@@ -11,6 +11,10 @@
 #include <cstddef>
 #include <new>
 
+#ifdef __linux__
+#include <sys/mman.h>
+#endif
+
 namespace materia {
 
 template <class T>
@@ -20,6 +24,10 @@ struct PageAllocator {
   /// Below this size an array fits in the caches and is allocated as usual.
   static constexpr std::size_t threshold = 64 * 1024;
   static constexpr std::align_val_t small_align{alignof(T) > 16 ? alignof(T) : 16};
+  /// From this size on an array starts on a 2 MiB boundary and asks for transparent huge pages.
+  static constexpr std::size_t huge_page = std::size_t(2) << 20;
+  static constexpr std::size_t huge_threshold = std::size_t(4) << 20;
+  static constexpr std::size_t round_huge(std::size_t bytes) { return (bytes + huge_page - 1) / huge_page * huge_page; }
 
   PageAllocator() = default;
   template <class U>
@@ -27,11 +35,22 @@ struct PageAllocator {
 
   T* allocate(std::size_t n) {
     const std::size_t bytes = n * sizeof(T);
+    if (bytes >= huge_threshold) {
+      void* q = ::operator new (round_huge(bytes), std::align_val_t{huge_page});
+#ifdef __linux__
+      madvise(q, round_huge(bytes), MADV_HUGEPAGE);  // a hint; ignored where THP is off
+#endif
+      return static_cast<T*>(q);
+    }
     return static_cast<T*>(::operator new (bytes, bytes < threshold ? small_align : std::align_val_t{page}));
   }
 
   void deallocate(T* q, std::size_t n) noexcept {
-    ::operator delete (static_cast<void*>(q), n * sizeof(T) < threshold ? small_align : std::align_val_t{page});
+    const std::size_t bytes = n * sizeof(T);
+    if (bytes >= huge_threshold)
+      ::operator delete (static_cast<void*>(q), round_huge(bytes), std::align_val_t{huge_page});
+    else
+      ::operator delete (static_cast<void*>(q), bytes < threshold ? small_align : std::align_val_t{page});
   }
 
   template <class U>
