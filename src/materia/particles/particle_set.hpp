@@ -1,5 +1,6 @@
 // Material points as a struct of arrays: one contiguous array per field, reached by name.
 #pragma once
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -75,9 +76,11 @@ struct ParticleSet {
   }
 
   /// Reorder every array: new particle j is old particle order[j] (a permutation): a parallel
-  /// gather into `scratch`, copied back, one field at a time. The scratch is kept between calls
-  /// (fresh pages are slow to fault in), so at most one field's worth of memory is added.
-  void permute(const std::vector<std::uint32_t>& order, std::vector<std::byte>& scratch) {
+  /// gather into `scratch`, copied back in parallel, one field at a time. The scratch is kept
+  /// between calls (fresh pages are slow to fault in), so at most one field's worth of memory is
+  /// added.
+  template <class Scratch>
+  void permute(const std::vector<std::uint32_t>& order, Scratch& scratch) {
     auto apply = [&](auto& v) {
       using T = typename std::remove_reference_t<decltype(v)>::value_type;
       static_assert(std::is_trivially_copyable_v<T>);
@@ -88,7 +91,15 @@ struct ParticleSet {
 #pragma omp parallel for schedule(static)
       for (std::ptrdiff_t j = 0; j < n; ++j)
         std::memcpy(out + static_cast<std::size_t>(j) * sizeof(T), &v[order[static_cast<std::size_t>(j)]], sizeof(T));
-      std::memcpy(static_cast<void*>(v.data()), out, v.size() * sizeof(T));
+      const std::size_t bytes = v.size() * sizeof(T);
+      constexpr std::size_t piece = std::size_t(1) << 16;
+      const auto pieces = static_cast<std::ptrdiff_t>((bytes + piece - 1) / piece);
+      auto* in = reinterpret_cast<std::byte*>(v.data());
+#pragma omp parallel for schedule(static)
+      for (std::ptrdiff_t k = 0; k < pieces; ++k) {
+        const std::size_t b = static_cast<std::size_t>(k) * piece;
+        std::memcpy(in + b, out + b, std::min(piece, bytes - b));
+      }
     };
     apply(id), apply(body), apply(material), apply(mass), apply(volume0), apply(position), apply(position0);
     apply(velocity), apply(affine), apply(velocity_gradient), apply(deformation), apply(stress), apply(domain0);

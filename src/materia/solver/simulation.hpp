@@ -43,8 +43,8 @@ struct Simulation {
   /// Within a block the reordering sorts the particles by the cell floor(x / h - base_shift) of
   /// their stencil base: 0.5 for the shapes of width 3 (bspline2, GIMP), 0 otherwise.
   Real base_shift = 0;
-  KernelTimers timers;                  ///< wall time per kernel of the step
-  std::vector<std::byte> sort_scratch;  ///< kept between reorderings
+  KernelTimers timers;                       ///< wall time per kernel of the step
+  particles::Array<std::byte> sort_scratch;  ///< kept between reorderings (huge pages where large)
   std::vector<std::uint32_t> sort_order;
   std::vector<materials::Material> materials;
   std::vector<materials::MaterialGroup> groups;  ///< deformable particles by material
