@@ -45,7 +45,7 @@ void check_group(int n) {
   const std::array<int, 3> corner{-2, -2, -2};  // bin (0, 0, 0)
   const Lanes<L>* at = records.data() + transfer::LocalGrid<3>::index(base, corner);
   std::uniform_real_distribution<Real> frac(0, Real(0.999));
-  const Real shift = S::width == 3 ? Real(0.5) : Real(0);
+  const Real shift = S::base_shift;
   std::vector<Vec<3>> x(static_cast<std::size_t>(n));
   transfer::GroupPositions<3> pos;
   for (int l = 0; l < n; ++l)

@@ -24,19 +24,7 @@
 
 namespace materia::app {
 
-/// Call f.template operator()<S>() with the shape type of `kind`.
-template <class F>
-decltype(auto) with_shape(scene::ShapeKind kind, F&& f) {
-  switch (kind) {
-    case scene::ShapeKind::linear: return f.template operator()<shape::Linear>();
-    case scene::ShapeKind::gimp: return f.template operator()<shape::Gimp>();
-    case scene::ShapeKind::cpgimp: return f.template operator()<shape::CpGimp>();
-    case scene::ShapeKind::cpdi: return f.template operator()<shape::Cpdi>();
-    case scene::ShapeKind::bspline2: return f.template operator()<shape::BSpline2>();
-    case scene::ShapeKind::bspline3: return f.template operator()<shape::BSpline3>();
-  }
-  return f.template operator()<shape::BSpline2>();
-}
+using scene::with_shape;
 
 /// A string as the inside of a JSON string literal.
 inline std::string json_escape(const std::string& in) {

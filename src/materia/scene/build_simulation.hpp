@@ -8,6 +8,7 @@
 #include "materia/core/error.hpp"
 #include "materia/scene/obstacle_lattice.hpp"
 #include "materia/scene/scene.hpp"
+#include "materia/shape/kernels_1d.hpp"
 #include "materia/solver/checks.hpp"
 #include "materia/solver/simulation.hpp"
 
@@ -265,6 +266,20 @@ boundary::Walls<D> walls_at(const Scene& s, Real t) {
 }
 
 /// Build the whole solver state from the scene.
+/// Call f.template operator()<S>() with the shape type of `kind`.
+template <class F>
+decltype(auto) with_shape(ShapeKind kind, F&& f) {
+  switch (kind) {
+    case ShapeKind::linear: return f.template operator()<shape::Linear>();
+    case ShapeKind::gimp: return f.template operator()<shape::Gimp>();
+    case ShapeKind::cpgimp: return f.template operator()<shape::CpGimp>();
+    case ShapeKind::cpdi: return f.template operator()<shape::Cpdi>();
+    case ShapeKind::bspline2: return f.template operator()<shape::BSpline2>();
+    case ShapeKind::bspline3: return f.template operator()<shape::BSpline3>();
+  }
+  return f.template operator()<shape::BSpline2>();
+}
+
 template <int D>
 std::unique_ptr<solver::Simulation<D>> build_simulation(const Scene& s) {
   auto sim = std::make_unique<solver::Simulation<D>>(grid_geometry<D>(s));
@@ -286,8 +301,7 @@ std::unique_ptr<solver::Simulation<D>> build_simulation(const Scene& s) {
   build_fields(s, *sim);
   if constexpr (D == 3) build_obstacles(s, *sim);
   sim->groups = solver::group_by_material(*sim);
-  // The stencil base of the shapes of width 3 is the node below x - h/2 (shape/kernels_1d.hpp).
-  sim->base_shift = s.shape == ShapeKind::bspline2 || s.shape == ShapeKind::gimp ? Real(0.5) : Real(0);
+  sim->base_shift = with_shape(s.shape, []<class S>() { return S::base_shift; });
   solver::sort_particles(*sim);  // in grid-block order from the start (step 0 reorders)
   sim->timers = KernelTimers{};  // the timers count the steps only
   sim->walls = [&s](Real t) { return walls_at<D>(s, t); };

@@ -12,13 +12,16 @@ namespace materia::shape {
 struct Linear {
   static constexpr int width = 2;
   static constexpr const char* name = "linear";
+  /// The stencil base is fixed by the cell floor(xi - base_shift): particles in one such cell
+  /// share their stencil (binning and the grouped G2P use it; grid/particle_blocks.hpp).
+  static constexpr Real base_shift = 0;
   /// lp: particle half-length in cells (unused).
   static void weights(Real xi, Real /*lp*/, int& base, Real* w, Real* dw) {
     base = base_of(xi);
     weights_of_fraction(xi - base, w, dw);
   }
   /// The stencil base: the node below xi.
-  static int base_of(Real xi) { return static_cast<int>(std::floor(xi)); }
+  static int base_of(Real xi) { return static_cast<int>(std::floor(xi - base_shift)); }
   /// The weights from f = xi - base in [0, 1), for a Real or a vector of them (transfer/group_sums.hpp).
   template <class T>
   static void weights_of_fraction(T f, T* w, T* dw) {
@@ -37,8 +40,11 @@ struct Linear {
 struct Gimp {
   static constexpr int width = 3;
   static constexpr const char* name = "gimp";
+  /// The stencil base is fixed by the cell floor(xi - base_shift): particles in one such cell
+  /// share their stencil (binning and the grouped G2P use it; grid/particle_blocks.hpp).
+  static constexpr Real base_shift = Real(0.5);
   static void weights(Real xi, Real lp, int& base, Real* w, Real* dw) {
-    base = static_cast<int>(std::floor(xi - Real(0.5)));
+    base = static_cast<int>(std::floor(xi - base_shift));
     for (int k = 0; k < width; ++k) {
       const Real d = xi - (base + k);
       const Real a = std::abs(d);
@@ -70,6 +76,9 @@ struct Gimp {
 struct CpGimp {
   static constexpr int width = 4;
   static constexpr const char* name = "cpgimp";
+  /// The stencil base is fixed by the cell floor(xi - base_shift): particles in one such cell
+  /// share their stencil (binning and the grouped G2P use it; grid/particle_blocks.hpp).
+  static constexpr Real base_shift = 0;  // base floor(xi) - 1
   /// Largest half-length (cells) the 4-node stencil holds.
   static constexpr Real max_half_length = 1;
   static Real hat(Real u) { return std::max(Real(0), 1 - std::abs(u)); }
@@ -94,6 +103,9 @@ struct CpGimp {
 struct BSpline2 {
   static constexpr int width = 3;
   static constexpr const char* name = "bspline2";
+  /// The stencil base is fixed by the cell floor(xi - base_shift): particles in one such cell
+  /// share their stencil (binning and the grouped G2P use it; grid/particle_blocks.hpp).
+  static constexpr Real base_shift = Real(0.5);
   /// APIC inertia tensor D_p = h^2 / 4 I (Jiang et al. 2015), in cells^2.
   static constexpr Real inertia = Real(0.25);
   static void weights(Real xi, Real /*lp*/, int& base, Real* w, Real* dw) {
@@ -101,7 +113,7 @@ struct BSpline2 {
     weights_of_fraction(xi - base, w, dw);
   }
   /// The stencil base: the node below xi - 1/2.
-  static int base_of(Real xi) { return static_cast<int>(std::floor(xi - Real(0.5))); }
+  static int base_of(Real xi) { return static_cast<int>(std::floor(xi - base_shift)); }
   /// The weights from f = xi - base in [0.5, 1.5) (distances f, f - 1, f - 2 to the three nodes),
   /// for a Real or a vector of them (transfer/group_sums.hpp).
   template <class T>
@@ -119,6 +131,9 @@ struct BSpline2 {
 struct BSpline3 {
   static constexpr int width = 4;
   static constexpr const char* name = "bspline3";
+  /// The stencil base is fixed by the cell floor(xi - base_shift): particles in one such cell
+  /// share their stencil (binning and the grouped G2P use it; grid/particle_blocks.hpp).
+  static constexpr Real base_shift = 0;  // base floor(xi) - 1
   /// APIC inertia tensor D_p = h^2 / 3 I (Jiang et al. 2015), in cells^2.
   static constexpr Real inertia = Real(1) / 3;
   static void weights(Real xi, Real /*lp*/, int& base, Real* w, Real* dw) {
@@ -147,6 +162,8 @@ struct BSpline3 {
 struct Cpdi {
   static constexpr int width = 4;
   static constexpr const char* name = "cpdi";
+  /// CPDI's stencil follows the particle domain; binning uses the cell of x.
+  static constexpr Real base_shift = 0;
 };
 
 }  // namespace materia::shape

@@ -23,26 +23,16 @@ std::string format_position(const Vec<D>& x) {
 /// What can be wrong with a particle, in the order it is tested.
 enum class ParticleProblem { none, non_finite_motion, left_grid, inverted, non_finite_stress };
 
-/// The first problem of particle i. J is tested before the stress, because an inverted
-/// hyperelastic particle gets a non-finite stress (ln J) from its model.
-template <int D>
-ParticleProblem particle_problem(const particles::ParticleSet<D>& p, std::size_t i, const grid::GridGeometry<D>& geo) {
-  Real motion = 0, stress = 0;
-  for (int a = 0; a < D; ++a) motion += std::abs(p.position[i][a]) + std::abs(p.velocity[i][a]);
-  for (Real s : p.stress[i].c) stress += std::abs(s);
-  if (!std::isfinite(motion)) return ParticleProblem::non_finite_motion;
-  if (!geo.contains(p.position[i])) return ParticleProblem::left_grid;
-  if (!(det(p.deformation[i]) > 0)) return ParticleProblem::inverted;
-  if (!std::isfinite(stress)) return ParticleProblem::non_finite_stress;
-  return ParticleProblem::none;
-}
+/// The tests of particle i, all taken (no branches; `upper` = geo.upper(), formed once by the
+/// caller in the kernels).
+struct ParticleTests {
+  bool finite_motion, inside, positive_j, finite_stress;
+  bool valid() const { return finite_motion && inside && positive_j && finite_stress; }
+};
 
-/// True when particle i has none of the problems of particle_problem (the same tests without
-/// branches, for the checks fused into the kernels; `upper` = geo.upper(), formed once by the
-/// caller). particle_problem then names the problem of the particle reported.
 template <int D>
-[[gnu::always_inline]] inline bool particle_is_valid(const particles::ParticleSet<D>& p, std::size_t i,
-                                                     const grid::GridGeometry<D>& geo, const Vec<D>& upper) {
+[[gnu::always_inline]] inline ParticleTests particle_tests(const particles::ParticleSet<D>& p, std::size_t i,
+                                                           const grid::GridGeometry<D>& geo, const Vec<D>& upper) {
   Real motion = 0, stress = 0;
   int outside = 0;
   for (int a = 0; a < D; ++a) {
@@ -51,9 +41,26 @@ template <int D>
     outside += static_cast<int>(!(x >= geo.origin[a])) + static_cast<int>(!(x <= upper[a]));
   }
   for (Real s : p.stress[i].c) stress += std::abs(s);
-  const bool finite = std::isfinite(motion) && std::isfinite(stress);
-  const bool positive = det(p.deformation[i]) > 0;
-  return finite && positive && outside == 0;
+  return {std::isfinite(motion), outside == 0, det(p.deformation[i]) > 0, std::isfinite(stress)};
+}
+
+/// True when particle i has none of the problems below (the checks fused into the kernels).
+template <int D>
+[[gnu::always_inline]] inline bool particle_is_valid(const particles::ParticleSet<D>& p, std::size_t i,
+                                                     const grid::GridGeometry<D>& geo, const Vec<D>& upper) {
+  return particle_tests(p, i, geo, upper).valid();
+}
+
+/// The first problem of particle i. J is tested before the stress, because an inverted
+/// hyperelastic particle gets a non-finite stress (ln J) from its model.
+template <int D>
+ParticleProblem particle_problem(const particles::ParticleSet<D>& p, std::size_t i, const grid::GridGeometry<D>& geo) {
+  const ParticleTests t = particle_tests(p, i, geo, geo.upper());
+  if (!t.finite_motion) return ParticleProblem::non_finite_motion;
+  if (!t.inside) return ParticleProblem::left_grid;
+  if (!t.positive_j) return ParticleProblem::inverted;
+  if (!t.finite_stress) return ParticleProblem::non_finite_stress;
+  return ParticleProblem::none;
 }
 
 /// The message for a problem of particle i.

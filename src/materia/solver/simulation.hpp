@@ -40,8 +40,8 @@ struct Simulation {
   particles::ParticleSet<D> particles;
   /// Steps between reorderings of the particle arrays by block (binning itself runs every step).
   long sort_interval = 16;
-  /// Within a block the reordering sorts the particles by the cell floor(x / h - base_shift) of
-  /// their stencil base: 0.5 for the shapes of width 3 (bspline2, GIMP), 0 otherwise.
+  /// The shape's S::base_shift: binning and the within-block sort use the cell floor(x / h -
+  /// base_shift), which fixes the stencil base (0.5 for bspline2 and GIMP, 0 otherwise).
   Real base_shift = 0;
   KernelTimers timers;                       ///< wall time per kernel of the step
   particles::Array<std::byte> sort_scratch;  ///< kept between reorderings (huge pages where large)

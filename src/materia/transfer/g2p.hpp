@@ -4,9 +4,8 @@
 #pragma once
 #include <algorithm>
 #include <array>
-#include <type_traits>
-
 #include <cstring>
+#include <type_traits>
 
 #include "materia/core/prefetch.hpp"
 #include "materia/transfer/group_sums.hpp"
