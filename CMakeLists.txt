@@ -17,6 +17,11 @@ option(MATERIA_NATIVE "Optimise for this machine's CPU (-march=native: AVX-512/A
 if(MATERIA_NATIVE)
   add_compile_options(-march=native -ffp-contract=fast)
 endif()
+# No code reads errno after a math call or the floating-point exception flags, so neither needs to
+# be kept: this lets the compiler vectorise std::floor (binning, the weights) and inline sqrt. The
+# results are the same bit for bit (IEEE arithmetic, NaN and infinity unchanged); bspline2-mls runs
+# 4 % faster (docs/performance.md, 2026-12-18 evening).
+add_compile_options(-fno-math-errno -fno-trapping-math)
 
 find_package(OpenMP REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
@@ -37,6 +42,7 @@ set(MATERIA_COMPILER_FLAGS "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSIO
 if(MATERIA_NATIVE)
   string(APPEND MATERIA_COMPILER_FLAGS " -march=native -ffp-contract=fast")
 endif()
+string(APPEND MATERIA_COMPILER_FLAGS " -fno-math-errno -fno-trapping-math")
 string(STRIP "${MATERIA_COMPILER_FLAGS}" MATERIA_COMPILER_FLAGS)
 configure_file(src/materia/build_info.hpp.in ${CMAKE_BINARY_DIR}/generated/materia/build_info.hpp @ONLY)
 
