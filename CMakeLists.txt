@@ -14,14 +14,16 @@ option(MATERIA_SANITIZE "Build with address and undefined-behaviour sanitizers" 
 option(MATERIA_NATIVE "Optimise for this machine's CPU (-march=native: AVX-512/AVX2 and FMA where present)" ON)
 # Results are bitwise the same for any thread count with one build; a build with another
 # MATERIA_NATIVE setting (or on another CPU) rounds differently (fused multiply-adds).
+set(MATERIA_NATIVE_FLAGS -march=native -ffp-contract=fast)
 if(MATERIA_NATIVE)
-  add_compile_options(-march=native -ffp-contract=fast)
+  add_compile_options(${MATERIA_NATIVE_FLAGS})
 endif()
 # No code reads errno after a math call or the floating-point exception flags, so neither needs to
 # be kept: this lets the compiler vectorise std::floor (binning, the weights) and inline sqrt. The
 # results are the same bit for bit (IEEE arithmetic, NaN and infinity unchanged); bspline2-mls runs
 # 4 % faster (docs/performance.md, 2026-12-18 evening).
-add_compile_options(-fno-math-errno -fno-trapping-math)
+set(MATERIA_MATH_FLAGS -fno-math-errno -fno-trapping-math)
+add_compile_options(${MATERIA_MATH_FLAGS})
 
 find_package(OpenMP REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
@@ -40,9 +42,11 @@ endif()
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
 set(MATERIA_COMPILER_FLAGS "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}}")
 if(MATERIA_NATIVE)
-  string(APPEND MATERIA_COMPILER_FLAGS " -march=native -ffp-contract=fast")
+  list(JOIN MATERIA_NATIVE_FLAGS " " _flags)
+  string(APPEND MATERIA_COMPILER_FLAGS " ${_flags}")
 endif()
-string(APPEND MATERIA_COMPILER_FLAGS " -fno-math-errno -fno-trapping-math")
+list(JOIN MATERIA_MATH_FLAGS " " _flags)
+string(APPEND MATERIA_COMPILER_FLAGS " ${_flags}")
 string(STRIP "${MATERIA_COMPILER_FLAGS}" MATERIA_COMPILER_FLAGS)
 configure_file(src/materia/build_info.hpp.in ${CMAKE_BINARY_DIR}/generated/materia/build_info.hpp @ONLY)
 

@@ -265,7 +265,6 @@ boundary::Walls<D> walls_at(const Scene& s, Real t) {
   return w;
 }
 
-/// Build the whole solver state from the scene.
 /// Call f.template operator()<S>() with the shape type of `kind`.
 template <class F>
 decltype(auto) with_shape(ShapeKind kind, F&& f) {
@@ -280,6 +279,7 @@ decltype(auto) with_shape(ShapeKind kind, F&& f) {
   return f.template operator()<shape::BSpline2>();
 }
 
+/// Build the whole solver state from the scene.
 template <int D>
 std::unique_ptr<solver::Simulation<D>> build_simulation(const Scene& s) {
   auto sim = std::make_unique<solver::Simulation<D>>(grid_geometry<D>(s));

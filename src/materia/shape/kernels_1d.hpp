@@ -1,5 +1,7 @@
 // One-dimensional shape functions and their derivatives, in grid units (xi = (x - origin) / h).
 // Each fills `width` weights for the nodes base .. base + width - 1 and d(weight)/d(xi).
+// `base_shift`: the stencil base is fixed by the cell floor(xi - base_shift), so particles in one
+// such cell share their stencil (binning and the grouped G2P use it; grid/particle_blocks.hpp).
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -12,8 +14,6 @@ namespace materia::shape {
 struct Linear {
   static constexpr int width = 2;
   static constexpr const char* name = "linear";
-  /// The stencil base is fixed by the cell floor(xi - base_shift): particles in one such cell
-  /// share their stencil (binning and the grouped G2P use it; grid/particle_blocks.hpp).
   static constexpr Real base_shift = 0;
   /// lp: particle half-length in cells (unused).
   static void weights(Real xi, Real /*lp*/, int& base, Real* w, Real* dw) {
@@ -40,8 +40,6 @@ struct Linear {
 struct Gimp {
   static constexpr int width = 3;
   static constexpr const char* name = "gimp";
-  /// The stencil base is fixed by the cell floor(xi - base_shift): particles in one such cell
-  /// share their stencil (binning and the grouped G2P use it; grid/particle_blocks.hpp).
   static constexpr Real base_shift = Real(0.5);
   static void weights(Real xi, Real lp, int& base, Real* w, Real* dw) {
     base = static_cast<int>(std::floor(xi - base_shift));
@@ -76,8 +74,6 @@ struct Gimp {
 struct CpGimp {
   static constexpr int width = 4;
   static constexpr const char* name = "cpgimp";
-  /// The stencil base is fixed by the cell floor(xi - base_shift): particles in one such cell
-  /// share their stencil (binning and the grouped G2P use it; grid/particle_blocks.hpp).
   static constexpr Real base_shift = 0;  // base floor(xi) - 1
   /// Largest half-length (cells) the 4-node stencil holds.
   static constexpr Real max_half_length = 1;
@@ -103,8 +99,6 @@ struct CpGimp {
 struct BSpline2 {
   static constexpr int width = 3;
   static constexpr const char* name = "bspline2";
-  /// The stencil base is fixed by the cell floor(xi - base_shift): particles in one such cell
-  /// share their stencil (binning and the grouped G2P use it; grid/particle_blocks.hpp).
   static constexpr Real base_shift = Real(0.5);
   /// APIC inertia tensor D_p = h^2 / 4 I (Jiang et al. 2015), in cells^2.
   static constexpr Real inertia = Real(0.25);
@@ -131,8 +125,6 @@ struct BSpline2 {
 struct BSpline3 {
   static constexpr int width = 4;
   static constexpr const char* name = "bspline3";
-  /// The stencil base is fixed by the cell floor(xi - base_shift): particles in one such cell
-  /// share their stencil (binning and the grouped G2P use it; grid/particle_blocks.hpp).
   static constexpr Real base_shift = 0;  // base floor(xi) - 1
   /// APIC inertia tensor D_p = h^2 / 3 I (Jiang et al. 2015), in cells^2.
   static constexpr Real inertia = Real(1) / 3;
