@@ -37,26 +37,39 @@ struct NeoHookean {
     return (Real(1) / J) * tau;
   }
 
-  /// Stress and stored energy with J = det F and ln J given (the stress update computes the logs of
-  /// a chunk of particles in one vector call): sigma_ij = (mu (b_ij - d_ij) + lambda ln J d_ij) / J
-  /// with the symmetric b = F F^T formed once (the same values as cauchy() and energy_density()).
-  template <int D>
-  static void update_with_log(const Params& p, PointState<D>& s, Real J, Real lj) {
-    const Mat<D>& F = s.F;
-    const Real inv_j = Real(1) / J;
-    const Real mu_j = p.mu * inv_j;
-    const Real diag = (p.lambda * lj - p.mu) * inv_j;
-    Real trc = 3 - D;
+  /// sigma_ij = (mu (b_ij - d_ij) + lambda ln J d_ij) / J with the symmetric b = F F^T formed once
+  /// (the same values as cauchy()), and the stored energy V0 W, from F (row-major, D x D entries),
+  /// J = det F and lj = ln J; sigma gets the D (D + 1) / 2 entries i <= j row by row. T is Real
+  /// (one particle) or Lanes8 (eight, a particle per lane: the same operations in the same order).
+  template <int D, class T>
+  static void stress_terms(const Params& p, const T* F, T J, T lj, T volume0, T* sigma, T& energy) {
+    const T inv_j = Real(1) / J;
+    const T mu_j = p.mu * inv_j;
+    const T diag = (p.lambda * lj - p.mu) * inv_j;
+    T trc = T{} + Real(3 - D);
+    int n = 0;
     for (int i = 0; i < D; ++i)
       for (int j = i; j < D; ++j) {
-        Real b = 0;
-        for (int k = 0; k < D; ++k) b += F(i, k) * F(j, k);
-        const Real sij = mu_j * b + (i == j ? diag : Real(0));
-        s.stress(i, j) = sij;
-        s.stress(j, i) = sij;
+        T b = T{};
+        for (int k = 0; k < D; ++k) b += F[i * D + k] * F[j * D + k];
+        sigma[n++] = mu_j * b + (i == j ? diag : T{});
         if (i == j) trc += b;
       }
-    s.strain_energy = s.volume0 * (Real(0.5) * p.mu * (trc - 3) - p.mu * lj + Real(0.5) * p.lambda * lj * lj);
+    energy = volume0 * (Real(0.5) * p.mu * (trc - Real(3)) - p.mu * lj + Real(0.5) * p.lambda * lj * lj);
+  }
+
+  /// Stress and stored energy with J = det F and ln J given (the stress update computes the logs of
+  /// a chunk of particles in one vector call).
+  template <int D>
+  static void update_with_log(const Params& p, PointState<D>& s, Real J, Real lj) {
+    Real sigma[D * (D + 1) / 2];
+    stress_terms<D>(p, s.F.c.data(), J, lj, s.volume0, sigma, s.strain_energy);
+    int n = 0;
+    for (int i = 0; i < D; ++i)
+      for (int j = i; j < D; ++j, ++n) {
+        s.stress(i, j) = sigma[n];
+        s.stress(j, i) = sigma[n];
+      }
   }
 
   template <int D>

@@ -2,9 +2,11 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <type_traits>
 
+#include "materia/core/lanes8.hpp"
 #include "materia/core/prefetch.hpp"
 #include "materia/core/vector_math.hpp"
 #include "materia/materials/material.hpp"
@@ -12,19 +14,25 @@
 
 namespace materia::materials {
 
+/// F_new = (I + dt L) F = F + dt L F entry by entry (row-major D x D arrays), for T = Real (one
+/// particle) or Lanes8 (eight, a particle per lane: the same operations in the same order).
+template <int D, class T>
+inline void deformation_step(const T* F, const T* L, Real dt, T* out) {
+  for (int r = 0; r < D; ++r)
+    for (int c = 0; c < D; ++c) {
+      T lf = T{};
+      for (int k = 0; k < D; ++k) lf += L[r * D + k] * F[k * D + c];
+      out[r * D + c] = F[r * D + c] + dt * lf;
+    }
+}
+
 /// F = (I + dt L) F of particle i (and the Tait fluid's regularisation), L its velocity gradient
 /// of the step.
 template <class Model, int D>
 inline void advance_deformation(particles::ParticleSet<D>& p, std::size_t i, const Mat<D>& L, Real dt) {
-  // F_new = (I + dt L) F = F + dt L F, formed in registers (no matrix temporaries in memory).
   Mat<D>& F = p.deformation[i];
-  Real f[D * D];
-  for (int r = 0; r < D; ++r)
-    for (int c = 0; c < D; ++c) {
-      Real lf = 0;
-      for (int k = 0; k < D; ++k) lf += L(r, k) * F(k, c);
-      f[r * D + c] = F(r, c) + dt * lf;
-    }
+  Real f[D * D];  // formed in registers, then stored (no matrix temporaries in memory)
+  deformation_step<D>(F.c.data(), L.c.data(), dt, f);
   for (int k = 0; k < D * D; ++k) F.c[static_cast<std::size_t>(k)] = f[k];
   if constexpr (std::is_same_v<Model, TaitFluid>) TaitFluid::regularize(F);
 }
@@ -51,9 +59,118 @@ inline constexpr bool takes_log_of_j = requires(const typename Model::Params& p,
   Model::update_with_log(p, s, Real(1), Real(0));
 };
 
+/// Models whose stress (from F, J and ln J alone) can also be formed for eight particles at once,
+/// a particle per lane (Model::stress_terms with T = Lanes8).
+template <class Model, int D>
+inline constexpr bool updates_in_lanes = D == 3 && requires(const typename Model::Params& p, const Lanes8* F, Lanes8* s,
+                                                            Lanes8& e) {
+  Model::template stress_terms<3>(p, F, Lanes8{}, Lanes8{}, Lanes8{}, s, e);
+};
+
+/// Eight particles' state for update_eight: F (in, advanced on return), L, V0, and the stress and
+/// stored energy written. Either the particles' own records (eight consecutive particles) or a
+/// local copy (any eight, or fewer padded with F = I, L = 0).
+struct EightStates {
+  Mat<3>* F;
+  const Mat<3>* L;
+  const Real* volume0;
+  Mat<3>* stress;
+  Real* strain_energy;
+};
+
+/// F = (I + dt L) F and the stress of eight particles at once, a particle per vector lane
+/// (core/lanes8.hpp). Every particle of a model that updates in lanes goes through this code, so
+/// that its values never depend on which lane or which path it took (the compiler contracts
+/// multiply-adds differently in scalar and vector code).
+template <class Model>
+inline void update_eight(const typename Model::Params& params, const EightStates& s, Real dt) {
+  Lanes8 f[9], l[9], fn[9];
+  load_lanes8(s.F, f);
+  load_lanes8(s.L, l);
+  deformation_step<3>(f, l, dt, fn);
+  store_lanes8(fn, s.F);
+  // J = det F, the cofactor expansion of det() (core/vec.hpp), then ln J in one vector call.
+  const Lanes8 J = fn[0] * (fn[4] * fn[8] - fn[5] * fn[7]) - fn[1] * (fn[3] * fn[8] - fn[5] * fn[6]) +
+                   fn[2] * (fn[3] * fn[7] - fn[4] * fn[6]);
+  constexpr int n = 8 > log_lanes ? 8 : log_lanes;
+  alignas(64) Real j[n], lj[n];
+  std::memcpy(j, &J, sizeof J);
+  for (int k = 8; k < n; ++k) j[k] = 1;
+  log_array(j, lj, 8);
+  Lanes8 lnj, v0, energy, sym[6];
+  std::memcpy(&lnj, lj, sizeof lnj);
+  std::memcpy(&v0, s.volume0, sizeof v0);
+  Model::template stress_terms<3>(params, fn, J, lnj, v0, sym, energy);
+  const Lanes8 sigma[9] = {sym[0], sym[1], sym[2], sym[1], sym[3], sym[4], sym[2], sym[4], sym[5]};
+  store_lanes8(sigma, s.stress);
+  std::memcpy(s.strain_energy, &energy, sizeof energy);
+}
+
+/// Whether index[0..7] are eight consecutive particles.
+template <class I>
+inline bool eight_consecutive(const I* index) {
+  bool ok = true;
+  for (int l = 1; l < 8; ++l) ok &= index[l] == index[0] + static_cast<I>(l);
+  return ok;
+}
+
+/// update_eight for the particles index[0 .. n), n <= 8 (not consecutive, or fewer than eight):
+/// their state copied into a local block, padded with F = I and L = 0, updated, copied back.
+template <class Model, class I, class Gradient>
+inline void update_eight_gathered(const typename Model::Params& params, particles::ParticleSet<3>& p, const I* index,
+                                  std::size_t n, Real dt, Gradient&& gradient) {
+  Mat<3> F[8], L[8], sigma[8];
+  Real v0[8], energy[8];
+  for (std::size_t l = 0; l < 8; ++l) {
+    const bool used = l < n;
+    const auto i = used ? static_cast<std::size_t>(index[l]) : 0;
+    F[l] = used ? p.deformation[i] : Mat<3>::identity();
+    L[l] = used ? gradient(l) : Mat<3>{};
+    v0[l] = used ? p.volume0[i] : Real(0);
+  }
+  update_eight<Model>(params, {F, L, v0, sigma, energy}, dt);
+  for (std::size_t l = 0; l < n; ++l) {
+    const auto i = static_cast<std::size_t>(index[l]);
+    p.deformation[i] = F[l];
+    p.stress[i] = sigma[l];
+    p.strain_energy[i] = energy[l];
+  }
+}
+
+/// F and the stress of the particles index[0 .. n) (all of one material, whose Model takes ln J),
+/// a chunk of up to 64 at a time: F advanced and J stored, the logs in one vector call, then the
+/// stress.
+template <class Model, int D, class I, class Gradient>
+void update_with_logs(const typename Model::Params& params, particles::ParticleSet<D>& p, const I* index, std::size_t n,
+                      Real dt, Gradient&& gradient) {
+  constexpr std::size_t chunk = 64;  // a multiple of log_lanes
+  alignas(64) Real J[chunk], lj[chunk];
+  for (std::size_t c0 = 0; c0 < n; c0 += chunk) {
+    const std::size_t len = std::min(chunk, n - c0);
+    for (std::size_t k = 0; k < len; ++k) {
+      const auto i = static_cast<std::size_t>(index[c0 + k]);
+      if (c0 + k + 4 < n) {  // the state four particles ahead (core/prefetch.hpp)
+        const auto ahead = static_cast<std::size_t>(index[c0 + k + 4]);
+        prefetch_write(p.deformation[ahead]);
+        prefetch_write(p.stress[ahead]);
+      }
+      advance_deformation<Model>(p, i, gradient(c0 + k), dt);
+      J[k] = det(p.deformation[i]);
+    }
+    for (std::size_t k = len; k < chunk; ++k) J[k] = 1;
+    log_array(J, lj, len);
+    for (std::size_t k = 0; k < len; ++k) {
+      PointState<D> s = point_state(p, static_cast<std::size_t>(index[c0 + k]), gradient(c0 + k));
+      Model::update_with_log(params, s, J[k], lj[k]);
+    }
+  }
+}
+
 /// Update the particles index[0 .. n) (all of one material m): one dispatch, then an inlined loop.
 /// The velocity gradient of index[k] is gradients[k], or, without gradients, the particle's own
-/// (ParticleSet::gradient).
+/// (ParticleSet::gradient). A model that updates in lanes takes eight particles at a time
+/// (update_eight): a run of eight consecutive particles (index[k + l] = index[k] + l, the usual
+/// case in bin order) in place, the others gathered into a local block.
 template <int D, class I>
 void update_stress_of(const Material& m, particles::ParticleSet<D>& p, const I* index, std::size_t n, Real dt,
                       const Mat<D>* gradients = nullptr) {
@@ -65,28 +182,33 @@ void update_stress_of(const Material& m, particles::ParticleSet<D>& p, const I* 
         using Model = typename ModelOf<std::decay_t<decltype(params)>>::type;
         if constexpr (is_one_dimensional<Model> && D != 1) {
           // rejected when the scene loads
-        } else if constexpr (takes_log_of_j<Model, D>) {
-          constexpr std::size_t chunk = 64;  // a multiple of log_lanes
-          alignas(64) Real J[chunk], lj[chunk];
-          for (std::size_t c0 = 0; c0 < n; c0 += chunk) {
-            const std::size_t len = std::min(chunk, n - c0);
-            for (std::size_t k = 0; k < len; ++k) {
-              const auto i = static_cast<std::size_t>(index[c0 + k]);
-              if (c0 + k + 4 < n) {  // the state four particles ahead (core/prefetch.hpp)
-                const auto ahead = static_cast<std::size_t>(index[c0 + k + 4]);
-                prefetch_write(p.deformation[ahead]);
-                prefetch_write(p.stress[ahead]);
+        } else if constexpr (updates_in_lanes<Model, D>) {
+          std::size_t done = 0;                 // index[0 .. done) updated
+          auto gathered = [&](std::size_t e) {  // index[done .. e), eight at a time
+            for (; done < e; done += std::min<std::size_t>(8, e - done))
+              update_eight_gathered<Model>(params, p, index + done, std::min<std::size_t>(8, e - done), dt,
+                                           [&](std::size_t l) -> const Mat<D>& { return gradient(done + l); });
+          };
+          for (std::size_t k = 0; k + 8 <= n;) {
+            if (!eight_consecutive(index + k)) {
+              ++k;
+              continue;
+            }
+            gathered(k);
+            const auto i = static_cast<std::size_t>(index[k]);
+            if (k + 16 <= n)  // the next eight particles' state (core/prefetch.hpp)
+              for (std::size_t a = k + 8; a < k + 16; ++a) {
+                prefetch_write(p.deformation[static_cast<std::size_t>(index[a])]);
+                prefetch_write(p.stress[static_cast<std::size_t>(index[a])]);
               }
-              advance_deformation<Model>(p, i, gradient(c0 + k), dt);
-              J[k] = det(p.deformation[i]);
-            }
-            for (std::size_t k = len; k < chunk; ++k) J[k] = 1;
-            log_array(J, lj, len);
-            for (std::size_t k = 0; k < len; ++k) {
-              PointState<D> s = point_state(p, static_cast<std::size_t>(index[c0 + k]), gradient(c0 + k));
-              Model::update_with_log(params, s, J[k], lj[k]);
-            }
+            update_eight<Model>(
+                params, {&p.deformation[i], &gradient(k), &p.volume0[i], &p.stress[i], &p.strain_energy[i]}, dt);
+            k += 8;
+            done = k;
           }
+          gathered(n);
+        } else if constexpr (takes_log_of_j<Model, D>) {
+          update_with_logs<Model>(params, p, index, n, dt, gradient);
         } else {
           for (std::size_t k = 0; k < n; ++k)
             update_point<Model>(params, p, static_cast<std::size_t>(index[k]), gradient(k), dt);

@@ -1,0 +1,60 @@
+// Eight particles' 3x3 matrices as nine vectors of 8 lanes (lane l = particle l) and back, for the
+// kernels that run a particle per lane on records stored one particle after another (AoS).
+//
+// Row l of the 8 x 9 block (particle l's matrix, row-major) is read as one vector of its first 8
+// entries; an 8 x 8 transpose (three rounds of two-operand shuffles, 24 in all) turns those into
+// entries 0..7 by lane, and entry 8 is gathered from the 8 rows one by one. Storing runs the same
+// steps backwards. Only data moves: the values are bitwise those of the matrices.
+#pragma once
+#include <cstring>
+
+#include "materia/core/vec.hpp"
+
+namespace materia {
+
+/// Eight Real lanes (GCC/Clang vector extension: one AVX-512 register in double precision, one
+/// AVX2 register in single).
+typedef Real Lanes8 __attribute__((vector_size(8 * sizeof(Real))));
+
+/// In-place 8 x 8 transpose: afterwards r[e][l] is what r[l][e] was.
+inline void transpose8(Lanes8 (&r)[8]) {
+  Lanes8 t[8], u[8];
+  // Pairs of rows interleaved: t[2k] = (r2k[0], r2k+1[0], r2k[2], r2k+1[2], ...), t[2k+1] the odd entries.
+  for (int k = 0; k < 4; ++k) {
+    t[2 * k] = __builtin_shufflevector(r[2 * k], r[2 * k + 1], 0, 8, 2, 10, 4, 12, 6, 14);
+    t[2 * k + 1] = __builtin_shufflevector(r[2 * k], r[2 * k + 1], 1, 9, 3, 11, 5, 13, 7, 15);
+  }
+  // Pairs of entries: rows 4k..4k+3 in each vector.
+  for (int k = 0; k < 2; ++k)
+    for (int o = 0; o < 2; ++o) {
+      u[4 * k + o] = __builtin_shufflevector(t[4 * k + o], t[4 * k + o + 2], 0, 1, 8, 9, 4, 5, 12, 13);
+      u[4 * k + o + 2] = __builtin_shufflevector(t[4 * k + o], t[4 * k + o + 2], 2, 3, 10, 11, 6, 7, 14, 15);
+    }
+  // Halves: all eight rows.
+  for (int e = 0; e < 4; ++e) {
+    r[e] = __builtin_shufflevector(u[e], u[e + 4], 0, 1, 2, 3, 8, 9, 10, 11);
+    r[e + 4] = __builtin_shufflevector(u[e], u[e + 4], 4, 5, 6, 7, 12, 13, 14, 15);
+  }
+}
+
+/// out[e][l] = m[l].c[e]: entry e (row-major) of the matrices m[0..7].
+inline void load_lanes8(const Mat<3>* m, Lanes8 (&out)[9]) {
+  Lanes8 r[8];
+  for (int l = 0; l < 8; ++l) std::memcpy(&r[l], m[l].c.data(), sizeof(Lanes8));
+  transpose8(r);
+  for (int e = 0; e < 8; ++e) out[e] = r[e];
+  for (int l = 0; l < 8; ++l) out[8][l] = m[l].c[8];
+}
+
+/// m[l].c[e] = in[e][l]: the inverse of load_lanes8.
+inline void store_lanes8(const Lanes8 (&in)[9], Mat<3>* m) {
+  Lanes8 r[8];
+  for (int e = 0; e < 8; ++e) r[e] = in[e];
+  transpose8(r);
+  for (int l = 0; l < 8; ++l) {
+    std::memcpy(m[l].c.data(), &r[l], sizeof(Lanes8));
+    m[l].c[8] = in[8][l];
+  }
+}
+
+}  // namespace materia

@@ -1,0 +1,97 @@
+// The eight-lane stress update (materials/update_stress.hpp, update_eight) against the particle-by-
+// particle update, bit for bit, and the 8 x 8 transposes it rests on (core/lanes8.hpp).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <random>
+
+#include "materia/core/lanes8.hpp"
+#include "materia/materials/update_stress.hpp"
+
+namespace {
+
+using materia::Lanes8;
+using materia::Mat;
+using materia::Real;
+namespace mm = materia::materials;
+
+/// A random particle set of n 3D particles: F near I (stretch and shear up to 0.3), L up to 50 1/s.
+materia::particles::ParticleSet<3> random_particles(std::size_t n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<Real> u(-1, 1);
+  materia::particles::ParticleSet<3> p;
+  p.keep_domain = false;
+  p.keep_velocity_gradient = false;
+  for (std::size_t i = 0; i < n; ++i) {
+    p.add(static_cast<materia::Index>(i), 0, 0, 1.0, 1e-6 * (1 + 0.1 * u(rng)), {}, {}, Mat<3>{});
+    for (auto& f : p.deformation[i].c) f += Real(0.3) * u(rng);
+    for (auto& c : p.affine[i].c) c = 50 * u(rng);
+  }
+  return p;
+}
+
+TEST(Lanes8, LoadAndStoreAreTransposes) {
+  Mat<3> m[8], back[8];
+  for (int l = 0; l < 8; ++l)
+    for (int e = 0; e < 9; ++e) m[l].c[static_cast<std::size_t>(e)] = Real(10 * l + e);
+  Lanes8 v[9];
+  materia::load_lanes8(m, v);
+  for (int e = 0; e < 9; ++e)
+    for (int l = 0; l < 8; ++l) EXPECT_EQ(v[e][l], Real(10 * l + e)) << "entry " << e << " lane " << l;
+  materia::store_lanes8(v, back);
+  for (int l = 0; l < 8; ++l) EXPECT_EQ(back[l].c, m[l].c) << "particle " << l;
+}
+
+/// update_stress_of over an index list that mixes runs of eight consecutive particles (updated in
+/// lanes) with out-of-order ones (one by one) gives bitwise the values of the one-by-one update.
+TEST(Lanes8, NeoHookeanInLanesEqualsOneByOne) {
+  mm::Material m{"rubber", mm::NeoHookean::Params{1100, 2.0e6, 0.7e6}};
+  const std::size_t n = 61;
+  auto lanes = random_particles(n, 7), single = lanes;
+  std::vector<std::uint32_t> order(n);
+  for (std::size_t j = 0; j < n; ++j) order[j] = static_cast<std::uint32_t>(j);
+  std::swap(order[20], order[21]);  // breaks the runs around it
+  std::swap(order[40], order[52]);
+  const Real dt = 1e-4;
+  mm::update_stress_of(m, lanes, order.data(), n, dt);
+  for (std::size_t j = 0; j < n; ++j) mm::update_stress_of(m, single, order.data() + j, 1, dt);
+  for (std::size_t i = 0; i < n; ++i) {
+    EXPECT_EQ(lanes.deformation[i].c, single.deformation[i].c) << "F of particle " << i;
+    EXPECT_EQ(lanes.stress[i].c, single.stress[i].c) << "stress of particle " << i;
+    EXPECT_EQ(lanes.strain_energy[i], single.strain_energy[i]) << "energy of particle " << i;
+  }
+  // The update did something: F moved and the stress is not zero.
+  EXPECT_NE(lanes.stress[0](0, 1), 0);
+}
+
+/// The lanes give the stress and energy of NeoHookean::update (the scalar reference) to round-off.
+TEST(Lanes8, NeoHookeanInLanesMatchesTheModel) {
+  const mm::NeoHookean::Params params{1100, 2.0e6, 0.7e6};
+  mm::Material m{"rubber", params};
+  const std::size_t n = 16;
+  auto p = random_particles(n, 11);
+  const auto before = p;
+  std::vector<std::uint32_t> order(n);
+  for (std::size_t j = 0; j < n; ++j) order[j] = static_cast<std::uint32_t>(j);
+  const Real dt = 1e-4, tol = 64 * std::numeric_limits<Real>::epsilon();
+  mm::update_stress_of(m, p, order.data(), n, dt);
+  for (std::size_t i = 0; i < n; ++i) {
+    Mat<3> F = before.deformation[i], stress{};
+    const Mat<3>& L = before.affine[i];
+    F = F + dt * (L * F);
+    Real energy = 0, dissipated = 0;
+    mm::PointState<3> s{F, L, before.volume0[i], stress, energy, dissipated};
+    mm::NeoHookean::update(params, dt, s);
+    Real scale = 0;
+    for (Real x : stress.c) scale = std::max(scale, std::abs(x));
+    for (std::size_t e = 0; e < 9; ++e) {
+      EXPECT_NEAR(p.deformation[i].c[e], F.c[e], tol) << "F entry " << e << " of particle " << i;
+      EXPECT_NEAR(p.stress[i].c[e], stress.c[e], tol * scale) << "stress entry " << e << " of particle " << i;
+    }
+    EXPECT_NEAR(p.strain_energy[i], energy, tol * std::abs(energy)) << "energy of particle " << i;
+  }
+}
+
+}  // namespace
