@@ -42,7 +42,8 @@ struct NeoHookean {
   /// J = det F and lj = ln J; sigma gets the D (D + 1) / 2 entries i <= j row by row. T is Real
   /// (one particle) or Lanes8 (eight, a particle per lane: the same operations in the same order).
   template <int D, class T>
-  static void stress_terms(const Params& p, const T* F, T J, T lj, T volume0, T* sigma, T& energy) {
+  static void stress_terms(const Params& p, const T* F, const T& J, const T& lj, const T& volume0, T* sigma,
+                           T& energy) {
     const T inv_j = Real(1) / J;
     const T mu_j = p.mu * inv_j;
     const T diag = (p.lambda * lj - p.mu) * inv_j;
