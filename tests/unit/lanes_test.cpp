@@ -9,6 +9,7 @@
 
 #include "materia/core/lanes8.hpp"
 #include "materia/materials/update_stress.hpp"
+#include "materia/solver/checks.hpp"
 
 namespace {
 
@@ -91,6 +92,59 @@ TEST(Lanes8, NeoHookeanInLanesMatchesTheModel) {
       EXPECT_NEAR(p.stress[i].c[e], stress.c[e], tol * scale) << "stress entry " << e << " of particle " << i;
     }
     EXPECT_NEAR(p.strain_energy[i], energy, tol * std::abs(energy)) << "energy of particle " << i;
+  }
+}
+
+}  // namespace
+
+namespace {
+
+/// The particle checks eight at a time (solver/checks.hpp, particles_are_valid) give the verdict of
+/// the particle-by-particle test: a valid set passes; a NaN velocity, a particle outside the grid,
+/// an inverted F and an infinite stress each fail, wherever the particle sits in a run of eight; a
+/// J too small for the lanes' margin but positive still passes.
+TEST(Lanes8, ChecksEightAtATimeGiveTheParticleVerdict) {
+  materia::grid::GridGeometry<3> geo;
+  geo.origin = {0, 0, 0};
+  geo.cell_size = 0.1;
+  geo.cells = {10, 10, 10};
+  const materia::Vec<3> upper = geo.upper();
+  const std::size_t n = 27;
+  auto base = random_particles(n, 3);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<Real> u(0.05, 0.95);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int a = 0; a < 3; ++a) base.position[i][a] = u(rng), base.velocity[i][a] = u(rng) - Real(0.5);
+  std::vector<std::uint32_t> order(n);
+  for (std::size_t j = 0; j < n; ++j) order[j] = static_cast<std::uint32_t>(j);
+  auto verdict = [&](const materia::particles::ParticleSet<3>& p) {
+    return materia::solver::particles_are_valid(p, order.data(), n, geo, upper);
+  };
+  auto one_by_one = [&](const materia::particles::ParticleSet<3>& p) {
+    bool ok = true;
+    for (std::size_t i = 0; i < n; ++i) ok &= materia::solver::particle_is_valid(p, i, geo, upper);
+    return ok;
+  };
+  ASSERT_TRUE(one_by_one(base));
+  EXPECT_TRUE(verdict(base));
+  for (std::size_t bad : {std::size_t(0), std::size_t(5), std::size_t(13), std::size_t(26)}) {
+    auto p = base;
+    p.velocity[bad][1] = std::numeric_limits<Real>::quiet_NaN();
+    EXPECT_FALSE(verdict(p)) << "NaN velocity of particle " << bad;
+    p = base;
+    p.position[bad][2] = upper[2] + Real(0.01);
+    EXPECT_FALSE(verdict(p)) << "particle " << bad << " outside the grid";
+    p = base;
+    p.deformation[bad] = Mat<3>::identity();
+    p.deformation[bad](0, 0) = -1;
+    EXPECT_FALSE(verdict(p)) << "inverted particle " << bad;
+    p = base;
+    p.stress[bad](1, 2) = std::numeric_limits<Real>::infinity();
+    EXPECT_FALSE(verdict(p)) << "infinite stress of particle " << bad;
+    p = base;
+    p.deformation[bad] = Mat<3>::identity();
+    p.deformation[bad](2, 2) = Real(1e-30);  // J > 0, below the lanes' rounding margin
+    EXPECT_TRUE(verdict(p)) << "tiny positive J of particle " << bad;
   }
 }
 

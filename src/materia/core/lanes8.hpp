@@ -57,4 +57,17 @@ inline void store_lanes8(const Lanes8 (&in)[9], Mat<3>* m) {
   }
 }
 
+/// out[a][l] = v[l][a]: the eight vectors v[0..7] (24 consecutive values) as three lane vectors.
+inline void load_vec3_lanes8(const Vec<3>* v, Lanes8 (&out)[3]) {
+  Lanes8 a[3];
+  std::memcpy(a, v, sizeof a);
+  // Value k of the 24 is a[k / 8][k % 8]; lane l of component c is value 3 l + c.
+  const Lanes8 x = __builtin_shufflevector(a[0], a[1], 0, 3, 6, 9, 12, 15, 0, 0);
+  const Lanes8 y = __builtin_shufflevector(a[0], a[1], 1, 4, 7, 10, 13, 0, 0, 0);
+  const Lanes8 z = __builtin_shufflevector(a[0], a[1], 2, 5, 8, 11, 14, 0, 0, 0);
+  out[0] = __builtin_shufflevector(x, a[2], 0, 1, 2, 3, 4, 5, 10, 13);
+  out[1] = __builtin_shufflevector(y, a[2], 0, 1, 2, 3, 4, 8, 11, 14);
+  out[2] = __builtin_shufflevector(z, a[2], 0, 1, 2, 3, 4, 9, 12, 15);
+}
+
 }  // namespace materia

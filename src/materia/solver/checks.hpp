@@ -1,11 +1,15 @@
 // Loud failure: a NaN, a particle leaving the grid or an inverted element stops the run.
 #pragma once
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "materia/core/error.hpp"
+#include "materia/core/lanes8.hpp"
 #include "materia/solver/simulation.hpp"
 
 namespace materia::solver {
@@ -49,6 +53,62 @@ template <int D>
 [[gnu::always_inline]] inline bool particle_is_valid(const particles::ParticleSet<D>& p, std::size_t i,
                                                      const grid::GridGeometry<D>& geo, const Vec<D>& upper) {
   return particle_tests(p, i, geo, upper).valid();
+}
+
+/// Whether the eight consecutive particles i .. i + 7 are surely valid (3D, a particle per vector
+/// lane, core/lanes8.hpp): the tests of particle_tests on the same sums in the same order, except
+/// that J > 0 becomes J > 64 eps (sum |F_ab|)^3, a bound on how differently the lanes may round
+/// det F. A block that fails is tested again particle by particle, so the verdict is always
+/// particle_is_valid's.
+inline bool eight_surely_valid(const particles::ParticleSet<3>& p, std::size_t i, const grid::GridGeometry<3>& geo,
+                               const Vec<3>& upper) {
+  using Mask = decltype(Lanes8{} < Lanes8{});
+  auto abs = [](const Lanes8& a) { return a < 0 ? -a : a; };
+  Lanes8 x[3], v[3], f[9], s[9];
+  load_vec3_lanes8(&p.position[i], x);
+  load_vec3_lanes8(&p.velocity[i], v);
+  load_lanes8(&p.deformation[i], f);
+  load_lanes8(&p.stress[i], s);
+  Lanes8 motion = Lanes8{}, stress = Lanes8{}, size = Lanes8{};
+  Mask ok = Lanes8{} == Lanes8{};
+  for (int a = 0; a < 3; ++a) {
+    motion += abs(x[a]) + abs(v[a]);
+    ok &= (x[a] >= geo.origin[a]) & (x[a] <= upper[a]);
+  }
+  for (int e = 0; e < 9; ++e) stress += abs(s[e]), size += abs(f[e]);
+  const Lanes8 J =
+      f[0] * (f[4] * f[8] - f[5] * f[7]) - f[1] * (f[3] * f[8] - f[5] * f[6]) + f[2] * (f[3] * f[7] - f[4] * f[6]);
+  constexpr Real slack = 64 * std::numeric_limits<Real>::epsilon();
+  ok &= (motion - motion == 0) & (stress - stress == 0) & (J > slack * size * size * size);
+  bool all = true;
+  for (int l = 0; l < 8; ++l) all &= ok[l] != 0;
+  return all;
+}
+
+/// Whether the particles order[0 .. n) all pass particle_is_valid: in 3D eight consecutive ones at
+/// a time (eight_surely_valid), the others one by one.
+template <int D>
+inline bool particles_are_valid(const particles::ParticleSet<D>& p, const std::uint32_t* order, std::size_t n,
+                                const grid::GridGeometry<D>& geo, const Vec<D>& upper) {
+  bool valid = true;
+  std::size_t k = 0;
+  if constexpr (D == 3)
+    while (k + 8 <= n) {
+      bool run = true;
+      for (std::uint32_t l = 1; l < 8; ++l) run &= order[k + l] == order[k] + l;
+      if (run) {
+        if (!eight_surely_valid(p, order[k], geo, upper))
+          for (std::size_t l = 0; l < 8; ++l) valid &= particle_is_valid(p, order[k + l], geo, upper);
+        k += 8;
+        continue;
+      }
+      valid &= particle_is_valid(p, order[k], geo, upper);
+      ++k;
+    }
+  // Kept scalar: clang vectorises this loop with gathers, slower than the scalar loop here.
+  MATERIA_SCALAR_LOOP
+  for (; k < n; ++k) valid &= particle_is_valid(p, order[k], geo, upper);
+  return valid;
 }
 
 /// The first problem of particle i. J is tested before the stress, because an inverted
@@ -100,12 +160,19 @@ void report_particle_problem(const Simulation<D>& sim, std::size_t first) {
 template <int D>
 void check_particles(const Simulation<D>& sim) {
   const auto& p = sim.particles;
+  const auto& geo = sim.geometry();
+  const Vec<D> upper = geo.upper();
   const auto n = static_cast<std::ptrdiff_t>(p.size());
   std::size_t first = no_problem;
+  // Eight particles at a time: in 3D a block that is surely valid needs no further test.
 #pragma omp parallel for schedule(static) reduction(min : first)
-  for (std::ptrdiff_t k = 0; k < n; ++k) {
+  for (std::ptrdiff_t k = 0; k < n; k += 8) {
     const auto i = static_cast<std::size_t>(k);
-    if (i < first && particle_problem(p, i, sim.geometry()) != ParticleProblem::none) first = i;
+    if constexpr (D == 3)
+      if (k + 8 <= n && eight_surely_valid(p, i, geo, upper)) continue;
+    const std::size_t end = std::min(i + 8, static_cast<std::size_t>(n));
+    for (std::size_t j = i; j < end; ++j)
+      if (j < first && particle_problem(p, j, geo) != ParticleProblem::none) first = j;
   }
   report_particle_problem(sim, first);
 }

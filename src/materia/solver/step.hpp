@@ -165,10 +165,7 @@ void step(Simulation<D>& sim, Real dt) {
               j = e;
             }
             std::size_t& first = bad[static_cast<std::size_t>(&bin - f.blocks.bins.data())];
-            bool valid = true;
-            // Kept scalar: clang vectorises this loop with gathers, slower than the scalar loop here.
-            MATERIA_SCALAR_LOOP
-            for (std::size_t j = j0; j < j1; ++j) valid &= particle_is_valid(p, order[j], f.grid.geometry, upper);
+            const bool valid = particles_are_valid(p, order + j0, j1 - j0, f.grid.geometry, upper);
             if (!valid)
               for (std::size_t j = j0; j < j1; ++j)
                 if (!particle_is_valid(p, order[j], f.grid.geometry, upper))
