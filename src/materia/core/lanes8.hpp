@@ -16,6 +16,14 @@ namespace materia {
 /// AVX2 register in single).
 typedef Real Lanes8 __attribute__((vector_size(8 * sizeof(Real))));
 
+/// Whether index[0..7] are eight consecutive particles (whose records then lie in a row).
+template <class I>
+inline bool eight_consecutive(const I* index) {
+  bool ok = true;
+  for (int l = 1; l < 8; ++l) ok &= index[l] == index[0] + static_cast<I>(l);
+  return ok;
+}
+
 /// In-place 8 x 8 transpose: afterwards r[e][l] is what r[l][e] was.
 inline void transpose8(Lanes8 (&r)[8]) {
   Lanes8 t[8], u[8];

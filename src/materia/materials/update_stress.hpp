@@ -106,14 +106,6 @@ inline void update_eight(const typename Model::Params& params, const EightStates
   std::memcpy(s.strain_energy, &energy, sizeof energy);
 }
 
-/// Whether index[0..7] are eight consecutive particles.
-template <class I>
-inline bool eight_consecutive(const I* index) {
-  bool ok = true;
-  for (int l = 1; l < 8; ++l) ok &= index[l] == index[0] + static_cast<I>(l);
-  return ok;
-}
-
 /// update_eight for the particles index[0 .. n), n <= 8 (not consecutive, or fewer than eight):
 /// their state copied into a local block, padded with F = I and L = 0, updated, copied back.
 template <class Model, class I, class Gradient>

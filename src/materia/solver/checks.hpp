@@ -94,9 +94,7 @@ inline bool particles_are_valid(const particles::ParticleSet<D>& p, const std::u
   std::size_t k = 0;
   if constexpr (D == 3)
     while (k + 8 <= n) {
-      bool run = true;
-      for (std::uint32_t l = 1; l < 8; ++l) run &= order[k + l] == order[k] + l;
-      if (run) {
+      if (eight_consecutive(order + k)) {
         if (!eight_surely_valid(p, order[k], geo, upper))
           for (std::size_t l = 0; l < 8; ++l) valid &= particle_is_valid(p, order[k + l], geo, upper);
         k += 8;
