@@ -1,5 +1,7 @@
-// The eight-lane stress update (materials/update_stress.hpp, update_eight) against the particle-by-
-// particle update, bit for bit, and the 8 x 8 transposes it rests on (core/lanes8.hpp).
+// The eight-lane stress update (materials/update_stress.hpp, update_eight): its two ways in (eight
+// consecutive particles in place, any others gathered) bit for bit, and against the scalar model;
+// the 8 x 8 transposes it rests on (core/lanes8.hpp); and the particle checks eight at a time
+// (solver/checks.hpp) against the particle-by-particle verdict.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -45,8 +47,9 @@ TEST(Lanes8, LoadAndStoreAreTransposes) {
   for (int l = 0; l < 8; ++l) EXPECT_EQ(back[l].c, m[l].c) << "particle " << l;
 }
 
-/// update_stress_of over an index list that mixes runs of eight consecutive particles (updated in
-/// lanes) with out-of-order ones (one by one) gives bitwise the values of the one-by-one update.
+/// update_stress_of over an index list that mixes runs of eight consecutive particles (in place) with
+/// out-of-order ones (gathered) gives bitwise the values of one particle per call (always gathered,
+/// seven lanes spare).
 TEST(Lanes8, NeoHookeanInLanesEqualsOneByOne) {
   mm::Material m{"rubber", mm::NeoHookean::Params{1100, 2.0e6, 0.7e6}};
   const std::size_t n = 61;
@@ -94,10 +97,6 @@ TEST(Lanes8, NeoHookeanInLanesMatchesTheModel) {
     EXPECT_NEAR(p.strain_energy[i], energy, tol * std::abs(energy)) << "energy of particle " << i;
   }
 }
-
-}  // namespace
-
-namespace {
 
 /// The particle checks eight at a time (solver/checks.hpp, particles_are_valid) give the verdict of
 /// the particle-by-particle test: a valid set passes; a NaN velocity, a particle outside the grid,

@@ -65,6 +65,12 @@ inline void store_lanes8(const Lanes8 (&in)[9], Mat<3>* m) {
   }
 }
 
+/// det F of eight matrices in lanes (f[e] = entry e, row-major): the cofactor expansion of det()
+/// (core/vec.hpp), lane by lane.
+inline Lanes8 det_lanes8(const Lanes8 (&f)[9]) {
+  return f[0] * (f[4] * f[8] - f[5] * f[7]) - f[1] * (f[3] * f[8] - f[5] * f[6]) + f[2] * (f[3] * f[7] - f[4] * f[6]);
+}
+
 /// out[a][l] = v[l][a]: the eight vectors v[0..7] (24 consecutive values) as three lane vectors.
 inline void load_vec3_lanes8(const Vec<3>* v, Lanes8 (&out)[3]) {
   Lanes8 a[3];

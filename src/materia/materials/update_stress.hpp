@@ -89,9 +89,8 @@ inline void update_eight(const typename Model::Params& params, const EightStates
   load_lanes8(s.L, l);
   deformation_step<3>(f, l, dt, fn);
   store_lanes8(fn, s.F);
-  // J = det F, the cofactor expansion of det() (core/vec.hpp), then ln J in one vector call.
-  const Lanes8 J = fn[0] * (fn[4] * fn[8] - fn[5] * fn[7]) - fn[1] * (fn[3] * fn[8] - fn[5] * fn[6]) +
-                   fn[2] * (fn[3] * fn[7] - fn[4] * fn[6]);
+  // J = det F, then ln J in one vector call.
+  const Lanes8 J = det_lanes8(fn);
   constexpr int n = 8 > log_lanes ? 8 : log_lanes;
   alignas(64) Real j[n], lj[n];
   std::memcpy(j, &J, sizeof J);

@@ -76,8 +76,7 @@ inline bool eight_surely_valid(const particles::ParticleSet<3>& p, std::size_t i
     ok &= (x[a] >= geo.origin[a]) & (x[a] <= upper[a]);
   }
   for (int e = 0; e < 9; ++e) stress += abs(s[e]), size += abs(f[e]);
-  const Lanes8 J =
-      f[0] * (f[4] * f[8] - f[5] * f[7]) - f[1] * (f[3] * f[8] - f[5] * f[6]) + f[2] * (f[3] * f[7] - f[4] * f[6]);
+  const Lanes8 J = det_lanes8(f);
   constexpr Real slack = 64 * std::numeric_limits<Real>::epsilon();
   ok &= (motion - motion == 0) & (stress - stress == 0) & (J > slack * size * size * size);
   bool all = true;
