@@ -27,6 +27,12 @@ constexpr int lane_count(int n) {
   return l;
 }
 
+/// Size (and zero) a thread's local grid.
+template <class T>
+inline void ensure_size(std::vector<T>& v, int n) {
+  if (v.size() != static_cast<std::size_t>(n)) v.assign(static_cast<std::size_t>(n), T{});
+}
+
 template <int D>
 struct LocalGrid {
   static constexpr int n = 2 * grid::Grid<D>::block_nodes;  ///< nodes per direction

@@ -8,7 +8,9 @@
 #include "materia/grid/particle_blocks.hpp"
 #include "materia/particles/particle_set.hpp"
 #include "materia/shape/weights.hpp"
+#include "materia/transfer/deposit.hpp"
 #include "materia/transfer/local_grid.hpp"
+#include "materia/transfer/p2g_linear.hpp"
 #include "materia/transfer/separable.hpp"
 #include "materia/transfer/transfer.hpp"
 
@@ -71,25 +73,6 @@ template <int D>
                  ": its particle domain (cpdi or cpgimp) has grown past what the stencil holds (stretched too far); "
                  "use a finer particle seeding or shape = \"bspline2\"");
 }
-
-/// No particle failed a parallel pass.
-inline constexpr std::size_t no_failure = static_cast<std::size_t>(-1);
-
-/// Size (and zero) a thread's local grid.
-template <class T>
-inline void ensure_size(std::vector<T>& v, int n) {
-  if (v.size() != static_cast<std::size_t>(n)) v.assign(static_cast<std::size_t>(n), T{});
-}
-
-/// What a P2G pass deposits: mass and momentum, internal and body forces, or both.
-enum class Deposit { momentum = 1, force = 2, all = 3 };
-
-/// Lanes of a P2G node record: mass, momentum, internal force, external (body) force.
-template <int D, bool Body>
-struct DepositLanes {
-  static constexpr int mass = 0, momentum = 1, force = 1 + D, external = 1 + 2 * D;
-  static constexpr int count = lane_count(1 + 2 * D + (Body ? D : 0));
-};
 
 /// m_i = sum_p w_ip m_p;  (m v)_i = sum_p w_ip m_p (v_p + C_p (x_i - x_p))  (Jiang et al. 2015, eq. 11;
 /// no affine term for PIC/FLIP);
@@ -191,30 +174,18 @@ void p2g_kernel(const particles::ParticleSet<D>& p, grid::ParticleBlocks<D>& blo
         });
       }
     }
-    // Add the nodes the bin's stencils reached to the grid, and zero them for the next bin.
-    for_each_node_in_box<D>(bin, box, [&](int kk, std::ptrdiff_t s) {
-      V& r = acc[static_cast<std::size_t>(kk)];
-      if (s < 0) {  // a block outside the grid: no stencil reaches it (kept zero)
-        r = V{};
-        return;
-      }
-      const auto gs = static_cast<std::size_t>(s);
-      if constexpr (momentum) {
-        g.mass[gs] += r[Ln::mass];
-        for (int b = 0; b < D; ++b) g.momentum[gs][b] += r[Ln::momentum + b];
-      }
-      if constexpr (force) {
-        for (int b = 0; b < D; ++b) g.force[gs][b] += r[Ln::force + b];
-        if constexpr (Body)
-          for (int b = 0; b < D; ++b) g.external_force[gs][b] += r[Ln::external + b];
-      }
-      r = V{};
-    });
+    add_local_grid<D, What, Body>(bin, box, acc, g);  // and zero it for the next bin
     blocks.reached[q] = box;
     return bad;
   });
   if (failed != no_failure) throw_domain_too_large(p, failed);
 }
+
+/// The passes that run a cell's particles at a time with the stencil nodes in vector lanes
+/// (p2g_linear.hpp): linear shapes in 3D, without affine terms (PIC, FLIP, or forces only).
+template <int D, class S, Transfer T, Deposit What>
+inline constexpr bool p2g_in_lanes =
+    D == 3 && std::is_same_v<S, shape::Linear> && !(deposits_momentum(What) && is_affine(T));
 
 /// Deposit `what` of every particle on the grid; `body` says whether particles carry body forces.
 template <int D, class S>
@@ -222,10 +193,16 @@ void p2g(const particles::ParticleSet<D>& p, grid::ParticleBlocks<D>& blocks, gr
          Deposit what, bool body) {
   auto run = [&]<Transfer T>() {
     auto with_body = [&]<Deposit W>() {
-      if (body)
+      if constexpr (p2g_in_lanes<D, S, T, W>) {
+        if (body)
+          linear_lanes::p2g<W, true>(p, blocks, g);
+        else
+          linear_lanes::p2g<W, false>(p, blocks, g);
+      } else if (body) {
         p2g_kernel<D, S, T, W, true>(p, blocks, g);
-      else
+      } else {
         p2g_kernel<D, S, T, W, false>(p, blocks, g);
+      }
     };
     switch (what) {
       case Deposit::momentum: with_body.template operator()<Deposit::momentum>(); break;

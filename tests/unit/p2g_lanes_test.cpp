@@ -1,0 +1,209 @@
+// The 3D linear P2G that sums a cell's particles with the stencil nodes in vector lanes
+// (transfer/p2g_linear.hpp) against node sums formed particle by particle and node by node from
+// the definitions: m_i = sum w m, (m v)_i = sum w m v, f_i = -sum J V0 sigma grad w, f_ext_i = sum w m b.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <random>
+#include <vector>
+
+#include "materia/grid/particle_blocks.hpp"
+#include "materia/transfer/p2g.hpp"
+
+using namespace materia;
+
+namespace {
+
+struct NodeSums {
+  long double m = 0;
+  long double mv[3]{}, f[3]{}, fe[3]{};
+};
+
+grid::GridGeometry<3> geometry() {
+  grid::GridGeometry<3> g;
+  g.cell_size = 0.1;
+  for (int a = 0; a < 3; ++a) {
+    g.origin[a] = -0.4;
+    g.cells[static_cast<std::size_t>(a)] = 24;
+  }
+  return g;
+}
+
+// Particles in runs that share a cell (2 x 2 x 2 per cell over a block of cells, as seeding gives),
+// some moved to other cells, with random v, F near I, sigma and body forces.
+particles::ParticleSet<3> particles_in_cells(const grid::GridGeometry<3>& geo, bool shuffled) {
+  particles::ParticleSet<3> p;
+  p.keep_domain = false;
+  p.keep_velocity_gradient = false;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<Real> u(-1, 1), frac(0.01, 0.99);
+  const Real h = geo.cell_size;
+  Index id = 0;
+  for (int i = 3; i < 14; ++i)
+    for (int j = 5; j < 13; ++j)
+      for (int k = 2; k < 11; ++k)
+        for (int q = 0; q < 8; ++q) {
+          Vec<3> x{{geo.origin[0] + (i + frac(rng)) * h, geo.origin[1] + (j + frac(rng)) * h,
+                    geo.origin[2] + (k + frac(rng)) * h}};
+          if (q == 7 && (i + j + k) % 3 == 0) x[1] += 2.5 * h;  // a particle that left its cell
+          p.add(id++, 0, 0, Real(0.5) + frac(rng), Real(1e-3) * (1 + frac(rng)), x, Vec<3>{{u(rng), u(rng), u(rng)}},
+                Mat<3>{});
+        }
+  std::vector<std::size_t> order(p.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  if (shuffled) std::shuffle(order.begin(), order.end(), rng);
+  particles::ParticleSet<3> s;
+  s.keep_domain = false;
+  s.keep_velocity_gradient = false;
+  for (std::size_t i : order) s.add(p.id[i], 0, 0, p.mass[i], p.volume0[i], p.position[i], p.velocity[i], Mat<3>{});
+  s.body_force.resize(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) {
+        s.deformation[i](a, b) = (a == b ? 1 : 0) + Real(0.2) * u(rng);
+        s.stress[i](a, b) = 1e3 * u(rng);
+      }
+    for (int a = 0; a < 3; ++a) s.body_force[i][a] = 10 * u(rng);
+  }
+  return s;
+}
+
+std::map<Index, NodeSums> reference(const particles::ParticleSet<3>& p, const grid::Grid<3>& g) {
+  std::map<Index, NodeSums> sums;
+  const auto& geo = g.geometry;
+  const Real h = geo.cell_size;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    std::array<int, 3> base;
+    Real f[3];
+    for (int a = 0; a < 3; ++a) {
+      const Real xi = (p.position[i][a] - geo.origin[a]) / h;
+      base[static_cast<std::size_t>(a)] = static_cast<int>(std::floor(xi));
+      f[a] = xi - base[static_cast<std::size_t>(a)];
+    }
+    const long double vol = static_cast<long double>(p.volume0[i]) * det(p.deformation[i]);
+    for (int n = 0; n < 8; ++n) {
+      const int o[3] = {n >> 2, (n >> 1) & 1, n & 1};
+      long double w1[3], dw1[3];
+      for (int a = 0; a < 3; ++a) {
+        w1[a] = o[a] ? f[a] : 1 - static_cast<long double>(f[a]);
+        dw1[a] = (o[a] ? 1 : -1) / static_cast<long double>(h);
+      }
+      const long double w = w1[0] * w1[1] * w1[2];
+      const long double gw[3] = {dw1[0] * w1[1] * w1[2], w1[0] * dw1[1] * w1[2], w1[0] * w1[1] * dw1[2]};
+      const Index node = g.node_index({base[0] + o[0], base[1] + o[1], base[2] + o[2]});
+      EXPECT_GE(node, 0) << "particle " << i << " reaches a node that is not stored";
+      NodeSums& s = sums[node];
+      s.m += w * p.mass[i];
+      for (int r = 0; r < 3; ++r) {
+        s.mv[r] += w * p.mass[i] * p.velocity[i][r];
+        for (int b = 0; b < 3; ++b) s.f[r] -= vol * p.stress[i](r, b) * gw[b];
+        s.fe[r] += w * p.mass[i] * p.body_force[i][r];
+      }
+    }
+  }
+  return sums;
+}
+
+// The grid after one P2G pass of `what` (fields zeroed first).
+grid::Grid<3> deposit(const particles::ParticleSet<3>& p, grid::ParticleBlocks<3>& blocks, transfer::Deposit what,
+                      bool body, int threads) {
+  grid::Grid<3> g(geometry());
+  grid::bin_particles(g.geometry, p.position, blocks);
+  grid::activate_blocks(blocks, g, {});
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  transfer::p2g<3, shape::Linear>(p, blocks, g, transfer::Transfer::flip, what, body);
+  omp_set_num_threads(saved);
+  return g;
+}
+
+void check_against_reference(bool shuffled) {
+  const auto p = particles_in_cells(geometry(), shuffled);
+  grid::ParticleBlocks<3> blocks;
+  const grid::Grid<3> g = deposit(p, blocks, transfer::Deposit::all, true, 1);
+  const auto ref = reference(p, g);
+  long double m_max = 0, mv_max = 0, f_max = 0, fe_max = 0;
+  for (const auto& [node, s] : ref) {
+    m_max = std::max(m_max, std::abs(s.m));
+    for (int r = 0; r < 3; ++r) {
+      mv_max = std::max(mv_max, std::abs(s.mv[r]));
+      f_max = std::max(f_max, std::abs(s.f[r]));
+      fe_max = std::max(fe_max, std::abs(s.fe[r]));
+    }
+  }
+  const long double tol = 64 * std::numeric_limits<Real>::epsilon();
+  std::size_t reached = 0;
+  for (Index k = 0; k < g.size(); ++k) {
+    const auto it = ref.find(k);
+    if (it == ref.end()) {  // a node no particle reaches
+      EXPECT_EQ(g.mass[static_cast<std::size_t>(k)], 0);
+      continue;
+    }
+    ++reached;
+    const NodeSums& s = it->second;
+    const auto ku = static_cast<std::size_t>(k);
+    EXPECT_NEAR(g.mass[ku], s.m, tol * m_max) << "node " << k;
+    for (int r = 0; r < 3; ++r) {
+      EXPECT_NEAR(g.momentum[ku][r], s.mv[r], tol * mv_max) << "node " << k;
+      EXPECT_NEAR(g.force[ku][r], s.f[r], tol * f_max) << "node " << k;
+      EXPECT_NEAR(g.external_force[ku][r], s.fe[r], tol * fe_max) << "node " << k;
+    }
+  }
+  EXPECT_EQ(reached, ref.size());
+  // G2P copies only the node boxes P2G reports: each particle's stencil lies in its bin's box.
+  for (std::size_t q = 0; q < blocks.bins.size(); ++q) {
+    const auto& bin = blocks.bins[q];
+    const auto corner = transfer::LocalGrid<3>::corner(bin.coord);
+    for (std::size_t j = bin.begin; j < bin.end; ++j)
+      for (int a = 0; a < 3; ++a) {
+        const int c = static_cast<int>(
+                          std::floor((p.position[blocks.order[j]][a] - g.geometry.origin[a]) / g.geometry.cell_size)) -
+                      corner[static_cast<std::size_t>(a)];
+        EXPECT_GE(c, blocks.reached[q].lo[static_cast<std::size_t>(a)]);
+        EXPECT_LE(c + 1, blocks.reached[q].hi[static_cast<std::size_t>(a)]);
+      }
+  }
+}
+
+}  // namespace
+
+TEST(P2gLinearLanes, MatchesTheNodeSumsParticlesInRunsOfACell) {
+  check_against_reference(false);
+}
+
+TEST(P2gLinearLanes, MatchesTheNodeSumsParticlesInRandomOrder) {
+  check_against_reference(true);
+}
+
+// Momentum and forces deposited in two passes (USF) give the one-pass sums bit for bit, and the
+// sums do not depend on the thread count.
+TEST(P2gLinearLanes, SplitPassesAndThreadCountsGiveTheSameBits) {
+  const auto p = particles_in_cells(geometry(), true);
+  grid::ParticleBlocks<3> blocks;
+  const auto all = deposit(p, blocks, transfer::Deposit::all, true, 1);
+  const auto two = deposit(p, blocks, transfer::Deposit::all, true, 2);
+  const auto mom = deposit(p, blocks, transfer::Deposit::momentum, true, 2);
+  const auto frc = deposit(p, blocks, transfer::Deposit::force, true, 1);
+  const auto no_body = deposit(p, blocks, transfer::Deposit::all, false, 1);
+  ASSERT_EQ(all.size(), two.size());
+  for (std::size_t k = 0; k < static_cast<std::size_t>(all.size()); ++k) {
+    EXPECT_EQ(all.mass[k], two.mass[k]);
+    EXPECT_EQ(all.mass[k], mom.mass[k]);
+    EXPECT_EQ(all.mass[k], no_body.mass[k]);
+    for (int r = 0; r < 3; ++r) {
+      EXPECT_EQ(all.momentum[k][r], two.momentum[k][r]);
+      EXPECT_EQ(all.momentum[k][r], mom.momentum[k][r]);
+      EXPECT_EQ(all.force[k][r], two.force[k][r]);
+      EXPECT_EQ(all.force[k][r], frc.force[k][r]);
+      EXPECT_EQ(all.force[k][r], no_body.force[k][r]);
+      EXPECT_EQ(all.external_force[k][r], frc.external_force[k][r]);
+      EXPECT_EQ(no_body.external_force[k][r], 0);
+      EXPECT_EQ(frc.momentum[k][r], 0);
+      EXPECT_EQ(mom.force[k][r], 0);
+    }
+  }
+}
