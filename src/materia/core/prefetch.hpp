@@ -32,6 +32,14 @@ inline void prefetch_read(const T& x) {
   prefetch_lines<0>(x);
 }
 
+/// Every cache line of the n records x[0 .. n), for reading.
+template <class T>
+inline void prefetch_read_range(const T* x, std::size_t n) {
+  const auto first = reinterpret_cast<std::uintptr_t>(x) & ~std::uintptr_t{63};
+  for (auto a = first; a < reinterpret_cast<std::uintptr_t>(x + n); a += 64)
+    __builtin_prefetch(reinterpret_cast<const void*>(a), 0);
+}
+
 /// Every cache line of x, for writing (read-modify-write or a full overwrite).
 template <class T>
 inline void prefetch_write(const T& x) {

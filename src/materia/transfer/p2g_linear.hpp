@@ -31,6 +31,9 @@ namespace materia::transfer::linear_lanes {
 /// Particles per chunk: the set-up of a whole chunk is stored before its scatter reads it.
 inline constexpr int chunk = 64;
 
+/// How many particles ahead (in bin order) the set-up prefetches F and sigma.
+inline constexpr int prefetch_ahead = 32;
+
 /// Lane n of the node vectors is stencil node n = 4 o_x + 2 o_y + o_z (StencilOffsets<3, 2>).
 /// The linear weight factor of direction a at node n is base[a][n] + slope[a][n] f_a:
 /// 1 - f where o_a = 0, f where o_a = 1; its derivative slope[a][n] / h.
@@ -201,14 +204,21 @@ void p2g(const particles::ParticleSet<3>& p, grid::ParticleBlocks<3>& blocks, gr
       const int n = static_cast<int>(std::min<std::size_t>(bin.end - j0, chunk));
       for (int k = 0; k < n; k += 8) {
         const std::uint32_t* idx = order + j0 + static_cast<std::size_t>(k);
-        if (j0 + static_cast<std::size_t>(k) + 16 <= bin.end) {  // the records of the next eight
-          for (int l = 8; l < 16; ++l) {
-            if constexpr (force) {
-              prefetch_read(p.deformation[idx[l]]);
-              prefetch_read(p.stress[idx[l]]);
+        // F and sigma of the eight particles 32 places ahead (32 ahead gave 13.1-13.5 ns on the
+        // linear deck, 8 ahead 14.4-14.7, 16 ahead 13.6-13.9, none 18.6).
+        if constexpr (force)
+          if (j0 + static_cast<std::size_t>(k) + prefetch_ahead + 8 <= bin.end) {
+            const std::uint32_t* next = idx + prefetch_ahead;
+            if (eight_consecutive(next)) {
+              prefetch_read_range(&p.deformation[next[0]], 8);
+              prefetch_read_range(&p.stress[next[0]], 8);
+            } else {
+              for (int l = 0; l < 8; ++l) {
+                prefetch_read(p.deformation[next[l]]);
+                prefetch_read(p.stress[next[l]]);
+              }
             }
           }
-        }
         EightCopy copy;
         const EightRecords r = (k + 8 <= n && eight_consecutive(idx))
                                    ? records_at(p, idx[0], body)
