@@ -51,7 +51,17 @@ inline void load_lanes8(const Mat<3>* m, Lanes8 (&out)[9]) {
   for (int l = 0; l < 8; ++l) std::memcpy(&r[l], m[l].c.data(), sizeof(Lanes8));
   transpose8(r);
   for (int e = 0; e < 8; ++e) out[e] = r[e];
-  out[8] = Lanes8{m[0].c[8], m[1].c[8], m[2].c[8], m[3].c[8], m[4].c[8], m[5].c[8], m[6].c[8], m[7].c[8]};
+    // Lane by lane: g++ 12 may take out[8] for read before this loop has written all its lanes
+    // (-Wmaybe-uninitialized, depending on where it inlines this); an initializer list instead made
+    // the check pass 1.5 ns per particle slower.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+  for (int l = 0; l < 8; ++l) out[8][l] = m[l].c[8];
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 }
 
 /// m[l].c[e] = in[e][l]: the inverse of load_lanes8.
