@@ -1,6 +1,7 @@
 // The 3D linear P2G that sums a cell's particles with the stencil nodes in vector lanes
 // (transfer/p2g_linear.hpp) against node sums formed particle by particle and node by node from
-// the definitions: m_i = sum w m, (m v)_i = sum w m v, f_i = -sum J V0 sigma grad w, f_ext_i = sum w m b.
+// the definitions: m_i = sum w m, (m v)_i = sum w m v, f_i = -sum J V0 sigma grad w, f_ext_i = sum w m b;
+// and the MLS P2G with its set-up in lanes (transfer/p2g_mls.hpp) against the per-particle kernel.
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -108,15 +109,17 @@ std::map<Index, NodeSums> reference(const particles::ParticleSet<3>& p, const gr
   return sums;
 }
 
-// The grid after one P2G pass of `what` (fields zeroed first).
+// The grid after one P2G pass of `what` (fields zeroed first), linear FLIP or bspline2 MLS.
+template <class S = shape::Linear>
 grid::Grid<3> deposit(const particles::ParticleSet<3>& p, grid::ParticleBlocks<3>& blocks, transfer::Deposit what,
                       bool body, int threads) {
   grid::Grid<3> g(geometry());
-  grid::bin_particles(g.geometry, p.position, blocks);
+  grid::bin_particles(g.geometry, p.position, blocks, 0, static_cast<std::size_t>(-1), S::base_shift);
   grid::activate_blocks(blocks, g, {});
   const int saved = omp_get_max_threads();
   omp_set_num_threads(threads);
-  transfer::p2g<3, shape::Linear>(p, blocks, g, transfer::Transfer::flip, what, body);
+  const auto t = std::is_same_v<S, shape::Linear> ? transfer::Transfer::flip : transfer::Transfer::mls;
+  transfer::p2g<3, S>(p, blocks, g, t, what, body);
   omp_set_num_threads(saved);
   return g;
 }
@@ -205,5 +208,55 @@ TEST(P2gLinearLanes, SplitPassesAndThreadCountsGiveTheSameBits) {
       EXPECT_EQ(frc.momentum[k][r], 0);
       EXPECT_EQ(mom.force[k][r], 0);
     }
+  }
+}
+
+// MLS with bspline2: the set-up in lanes gives the per-particle kernel's node sums (to round-off:
+// the lanes may contract multiply-adds differently), in one pass or two, for any thread count.
+TEST(P2gMlsLanes, MatchesThePerParticleKernel) {
+  auto p = particles_in_cells(geometry(), true);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<Real> u(-1, 1);
+  for (auto& C : p.affine)
+    for (Real& c : C.c) c = 20 * u(rng);
+  grid::ParticleBlocks<3> blocks;
+  const auto lanes = deposit<shape::BSpline2>(p, blocks, transfer::Deposit::all, false, 1);
+  const auto two = deposit<shape::BSpline2>(p, blocks, transfer::Deposit::all, false, 2);
+  const auto mom = deposit<shape::BSpline2>(p, blocks, transfer::Deposit::momentum, false, 1);
+  const auto frc = deposit<shape::BSpline2>(p, blocks, transfer::Deposit::force, false, 2);
+  const auto reached = blocks.reached;
+  grid::Grid<3> ref(geometry());
+  grid::activate_blocks(blocks, ref, {});
+  transfer::p2g_kernel<3, shape::BSpline2, transfer::Transfer::mls, transfer::Deposit::all, false>(p, blocks, ref);
+  Real m_max = 0, mv_max = 0, f_max = 0;
+  for (std::size_t k = 0; k < static_cast<std::size_t>(ref.size()); ++k) {
+    m_max = std::max(m_max, std::abs(ref.mass[k]));
+    for (int r = 0; r < 3; ++r) {
+      mv_max = std::max(mv_max, std::abs(ref.momentum[k][r]));
+      f_max = std::max(f_max, std::abs(ref.force[k][r]));
+    }
+  }
+  ASSERT_GT(f_max, 0);
+  ASSERT_EQ(lanes.size(), ref.size());
+  const Real tol = 64 * std::numeric_limits<Real>::epsilon();
+  for (std::size_t k = 0; k < static_cast<std::size_t>(ref.size()); ++k) {
+    EXPECT_NEAR(lanes.mass[k], ref.mass[k], tol * m_max) << "node " << k;
+    EXPECT_EQ(lanes.mass[k], two.mass[k]);
+    EXPECT_EQ(lanes.mass[k], mom.mass[k]);
+    for (int r = 0; r < 3; ++r) {
+      EXPECT_NEAR(lanes.momentum[k][r], ref.momentum[k][r], tol * mv_max) << "node " << k;
+      EXPECT_NEAR(lanes.force[k][r], ref.force[k][r], tol * f_max) << "node " << k;
+      EXPECT_EQ(lanes.momentum[k][r], two.momentum[k][r]);
+      EXPECT_EQ(lanes.force[k][r], two.force[k][r]);
+      EXPECT_EQ(lanes.momentum[k][r], mom.momentum[k][r]);
+      EXPECT_EQ(lanes.force[k][r], frc.force[k][r]);
+      EXPECT_EQ(frc.momentum[k][r], 0);
+    }
+  }
+  // The node boxes G2P copies are the per-particle kernel's.
+  ASSERT_EQ(reached.size(), blocks.reached.size());
+  for (std::size_t q = 0; q < reached.size(); ++q) {
+    EXPECT_EQ(reached[q].lo, blocks.reached[q].lo) << "bin " << q;
+    EXPECT_EQ(reached[q].hi, blocks.reached[q].hi) << "bin " << q;
   }
 }

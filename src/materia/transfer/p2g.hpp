@@ -11,6 +11,7 @@
 #include "materia/transfer/deposit.hpp"
 #include "materia/transfer/local_grid.hpp"
 #include "materia/transfer/p2g_linear.hpp"
+#include "materia/transfer/p2g_mls.hpp"
 #include "materia/transfer/separable.hpp"
 #include "materia/transfer/transfer.hpp"
 
@@ -187,6 +188,11 @@ template <int D, class S, Transfer T, Deposit What>
 inline constexpr bool p2g_in_lanes =
     D == 3 && std::is_same_v<S, shape::Linear> && !(deposits_momentum(What) && is_affine(T));
 
+/// The passes whose per-particle set-up runs eight particles per vector lane (p2g_mls.hpp): MLS
+/// with quadratic B-splines in 3D, without body forces.
+template <int D, class S, Transfer T>
+inline constexpr bool p2g_setup_in_lanes = D == 3 && std::is_same_v<S, shape::BSpline2>&& uses_mls_gradient<S, T>;
+
 /// Deposit `what` of every particle on the grid; `body` says whether particles carry body forces.
 template <int D, class S>
 void p2g(const particles::ParticleSet<D>& p, grid::ParticleBlocks<D>& blocks, grid::Grid<D>& g, Transfer t,
@@ -200,6 +206,8 @@ void p2g(const particles::ParticleSet<D>& p, grid::ParticleBlocks<D>& blocks, gr
           linear_lanes::p2g<W, false>(p, blocks, g);
       } else if (body) {
         p2g_kernel<D, S, T, W, true>(p, blocks, g);
+      } else if constexpr (p2g_setup_in_lanes<D, S, T>) {
+        mls_lanes::p2g<W>(p, blocks, g);
       } else {
         p2g_kernel<D, S, T, W, false>(p, blocks, g);
       }

@@ -24,7 +24,9 @@
 #include "materia/grid/grid.hpp"
 #include "materia/grid/particle_blocks.hpp"
 #include "materia/particles/particle_set.hpp"
+#include "materia/shape/kernels_1d.hpp"
 #include "materia/transfer/deposit.hpp"
+#include "materia/transfer/eight_records.hpp"
 
 namespace materia::transfer::linear_lanes {
 
@@ -53,80 +55,16 @@ struct ChunkTerms {
   alignas(64) std::int32_t cell[chunk];  // local-grid index of the particle's cell (its stencil base)
 };
 
-/// Eight particles' records, each field eight consecutive entries: the particle arrays themselves
-/// for eight consecutive particles, or a copy.
-struct EightRecords {
-  const Vec<3>* x;
-  const Vec<3>* v;
-  const Real* m;
-  const Real* volume0;
-  const Mat<3>* F;
-  const Mat<3>* sigma;
-  const Vec<3>* b;
-};
-
-/// A copy of up to eight particles' records; missing lanes repeat the first particle.
-struct EightCopy {
-  Vec<3> x[8], v[8], b[8];
-  Real m[8], volume0[8];
-  Mat<3> F[8], sigma[8];
-};
-
-template <bool Momentum, bool Force, bool Body>
-inline EightRecords gather_eight(const particles::ParticleSet<3>& p, const std::uint32_t* index, int count,
-                                 EightCopy& c) {
-  for (int l = 0; l < 8; ++l) {
-    const std::size_t i = index[l < count ? l : 0];
-    c.x[l] = p.position[i];
-    if constexpr (Momentum) c.v[l] = p.velocity[i];
-    if constexpr (Momentum || Body) c.m[l] = p.mass[i];
-    if constexpr (Force) {
-      c.volume0[l] = p.volume0[i];
-      c.F[l] = p.deformation[i];
-      c.sigma[l] = p.stress[i];
-    }
-    if constexpr (Body) c.b[l] = p.body_force[i];
-  }
-  return {c.x, c.v, c.m, c.volume0, c.F, c.sigma, c.b};
-}
-
-inline EightRecords records_at(const particles::ParticleSet<3>& p, std::size_t i, bool body) {
-  return {&p.position[i],
-          &p.velocity[i],
-          &p.mass[i],
-          &p.volume0[i],
-          &p.deformation[i],
-          &p.stress[i],
-          body ? &p.body_force[i] : nullptr};
-}
-
-inline void store_lanes(const Lanes8& v, Real* to) {
-  std::memcpy(to, &v, sizeof v);
-}
-
 /// Set-up of eight particles (lanes) into t[.][k .. k + 7]: cells, fractions, m, m v, q, m b.
 template <bool Momentum, bool Force, bool Body>
 inline void setup_eight(const EightRecords& r, const Vec<3>& origin, Real inv_h, const std::array<int, 3>& corner,
                         ChunkTerms& out, int k) {
   using C = ChunkTerms;
-  Lanes8 x[3];
+  Lanes8 x[3], base[3], f[3];
   load_vec3_lanes8(r.x, x);
-  Lanes8 cell{};
-  for (int a = 0; a < 3; ++a) {
-    // xi = (x - origin) / h as shape::compute_weights forms it; the base floor(xi), f = xi - base.
-    const Lanes8 xi = (x[a] - origin[a]) * inv_h;
-    Real s[8], fl[8];
-    std::memcpy(s, &xi, sizeof s);
-    for (int l = 0; l < 8; ++l) fl[l] = std::floor(s[l]);
-    Lanes8 base;
-    std::memcpy(&base, fl, sizeof base);
-    store_lanes(xi - base, out.t[C::fraction + a] + k);
-    cell = cell * Real(LocalGrid<3>::n) + (base - static_cast<Real>(corner[static_cast<std::size_t>(a)]));
-  }
-  // The cell's local-grid index, exact in Real (below 16^3).
-  Real cells[8];
-  std::memcpy(cells, &cell, sizeof cells);
-  for (int l = 0; l < 8; ++l) out.cell[k + l] = static_cast<std::int32_t>(cells[l]);
+  stencil_bases<shape::Linear>(x, origin, inv_h, base, f);
+  for (int a = 0; a < 3; ++a) store_lanes(f[a], out.t[C::fraction + a] + k);
+  local_cells(base, corner, out.cell + k);
   [[maybe_unused]] Lanes8 m;
   if constexpr (Momentum || Body) std::memcpy(&m, r.m, sizeof m);
   if constexpr (Momentum) {
@@ -196,7 +134,7 @@ void p2g(const particles::ParticleSet<3>& p, grid::ParticleBlocks<3>& blocks, gr
     auto flush = [&]() {
       if (current < 0) return;
       add_to_records<R>(acc, local.data(), current);
-      box.add({current / 256, (current / 16) % 16, current % 16}, {0, 0, 0}, 2);
+      box.add(local_coordinates(current), {0, 0, 0}, 2);
       for (auto& a : acc) a = Lanes8{};
     };
     const std::uint32_t* order = blocks.order.data();
@@ -221,8 +159,8 @@ void p2g(const particles::ParticleSet<3>& p, grid::ParticleBlocks<3>& blocks, gr
           }
         EightCopy copy;
         const EightRecords r = (k + 8 <= n && eight_consecutive(idx))
-                                   ? records_at(p, idx[0], body)
-                                   : gather_eight<momentum, force, body>(p, idx, std::min(8, n - k), copy);
+                                   ? records_at(p, idx[0], body, false)
+                                   : gather_eight<momentum, force, body, false>(p, idx, std::min(8, n - k), copy);
         setup_eight<momentum, force, body>(r, g.geometry.origin, inv_h, corner, terms, k);
       }
       for (int k = 0; k < n; ++k) {

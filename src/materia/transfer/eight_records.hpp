@@ -1,0 +1,106 @@
+// Eight particles' records for the P2G set-ups that run a particle per vector lane
+// (p2g_linear.hpp, p2g_mls.hpp): pointers to eight consecutive records of each field, either in
+// the particle arrays themselves (eight consecutive particles, the usual case in bin order) or in
+// a local copy, so both paths run the same lane code and give the same bits.
+#pragma once
+#include <cstdint>
+#include <cstring>
+
+#include <array>
+#include <cmath>
+
+#include "materia/core/lanes8.hpp"
+#include "materia/particles/particle_set.hpp"
+#include "materia/transfer/local_grid.hpp"
+
+namespace materia::transfer {
+
+/// Eight particles' records, each field eight consecutive entries.
+struct EightRecords {
+  const Vec<3>* x;
+  const Vec<3>* v;
+  const Real* m;
+  const Real* volume0;
+  const Mat<3>* F;
+  const Mat<3>* sigma;
+  const Vec<3>* b;  ///< body force (with loads)
+  const Mat<3>* C;  ///< affine velocity (APIC, MLS)
+};
+
+/// A copy of up to eight particles' records; missing lanes repeat the first particle.
+struct EightCopy {
+  Vec<3> x[8], v[8], b[8];
+  Real m[8], volume0[8];
+  Mat<3> F[8], sigma[8], C[8];
+};
+
+/// Copy the fields a pass reads of particles index[0 .. count) (count <= 8) into c.
+template <bool Momentum, bool Force, bool Body, bool Affine>
+inline EightRecords gather_eight(const particles::ParticleSet<3>& p, const std::uint32_t* index, int count,
+                                 EightCopy& c) {
+  for (int l = 0; l < 8; ++l) {
+    const std::size_t i = index[l < count ? l : 0];
+    c.x[l] = p.position[i];
+    if constexpr (Momentum) c.v[l] = p.velocity[i];
+    if constexpr (Momentum || Body) c.m[l] = p.mass[i];
+    if constexpr (Force) {
+      c.volume0[l] = p.volume0[i];
+      c.F[l] = p.deformation[i];
+      c.sigma[l] = p.stress[i];
+    }
+    if constexpr (Body) c.b[l] = p.body_force[i];
+    if constexpr (Affine) c.C[l] = p.affine[i];
+  }
+  return {c.x, c.v, c.m, c.volume0, c.F, c.sigma, c.b, c.C};
+}
+
+/// The records of particles i .. i + 7 in place.
+inline EightRecords records_at(const particles::ParticleSet<3>& p, std::size_t i, bool body, bool affine) {
+  return {&p.position[i],
+          &p.velocity[i],
+          &p.mass[i],
+          &p.volume0[i],
+          &p.deformation[i],
+          &p.stress[i],
+          body ? &p.body_force[i] : nullptr,
+          affine ? &p.affine[i] : nullptr};
+}
+
+/// v into to[0 .. 8).
+inline void store_lanes(const Lanes8& v, Real* to) {
+  std::memcpy(to, &v, sizeof v);
+}
+
+/// The stencil bases (grid indices, as Reals) and the fractions f = xi - base of eight particles
+/// at x (lanes), xi = (x - origin) / h formed as shape::compute_weights forms it and the base
+/// floor(xi - S::base_shift) as S::base_of.
+template <class S>
+inline void stencil_bases(const Lanes8 (&x)[3], const Vec<3>& origin, Real inv_h, Lanes8 (&base)[3], Lanes8 (&f)[3]) {
+  for (int a = 0; a < 3; ++a) {
+    const Lanes8 xi = (x[a] - origin[a]) * inv_h;
+    const Lanes8 shifted = xi - S::base_shift;
+    Real s[8], fl[8];
+    std::memcpy(s, &shifted, sizeof s);
+    for (int l = 0; l < 8; ++l) fl[l] = std::floor(s[l]);  // vectorised (-fno-math-errno)
+    std::memcpy(&base[a], fl, sizeof base[a]);
+    f[a] = xi - base[a];
+  }
+}
+
+/// The local-grid indices (LocalGrid<3>) of eight stencil bases; `corner` is the bin's local node 0.
+inline void local_cells(const Lanes8 (&base)[3], const std::array<int, 3>& corner, std::int32_t* out) {
+  Lanes8 cell{};
+  for (int a = 0; a < 3; ++a)
+    cell = cell * Real(LocalGrid<3>::n) + (base[a] - static_cast<Real>(corner[static_cast<std::size_t>(a)]));
+  Real cells[8];  // exact in Real (below 16^3)
+  std::memcpy(cells, &cell, sizeof cells);
+  for (int l = 0; l < 8; ++l) out[l] = static_cast<std::int32_t>(cells[l]);
+}
+
+/// The local node coordinates of local-grid index `cell`.
+inline std::array<int, 3> local_coordinates(int cell) {
+  constexpr int n = LocalGrid<3>::n;
+  return {cell / (n * n), (cell / n) % n, cell % n};
+}
+
+}  // namespace materia::transfer

@@ -1,0 +1,158 @@
+// P2G for MLS-MPM with quadratic B-splines in 3D (no body forces) with the per-particle set-up
+// eight particles per vector lane. p2g_kernel forms each particle's node record u_i = u_0 +
+// h sum_a o_a A_a from scalars (the weights, d0 = x_base - x_p, m v, the affine columns
+// A_a = m C(:, a) for the momentum lanes and -V sigma(:, a) / (D_p h^2) for the force lanes,
+// u_0 = [m, m v, 0] + sum_a d0_a A_a), inserted lane by lane into the record vectors; that set-up
+// costs about as much as the 27 record updates and overlaps them. Here, per chunk of a bin's
+// particles:
+// 1. set-up, eight particles per lane: the same quantities from the particle records (read through
+//    the 8 x 8 transposes of core/lanes8.hpp), then u_0 and A_a transposed into each particle's
+//    four record vectors and stored with its 1D weights and its stencil base;
+// 2. scatter, particle by particle, as in p2g_kernel (separable_scatter).
+// The node sums are p2g_kernel's (Hu et al. 2018, eq. 17 for the force; Jiang et al. 2015, eq. 11
+// for the momentum), each particle's record formed lane by lane with the same operations.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "materia/core/lanes8.hpp"
+#include "materia/core/prefetch.hpp"
+#include "materia/grid/grid.hpp"
+#include "materia/grid/particle_blocks.hpp"
+#include "materia/particles/particle_set.hpp"
+#include "materia/shape/kernels_1d.hpp"
+#include "materia/shape/weights.hpp"
+#include "materia/transfer/deposit.hpp"
+#include "materia/transfer/eight_records.hpp"
+#include "materia/transfer/separable.hpp"
+
+namespace materia::transfer::mls_lanes {
+
+using S = shape::BSpline2;
+
+/// Particles per chunk: the set-up of a whole chunk is stored before its scatter reads it.
+inline constexpr int chunk = 64;
+/// How many particles ahead (in bin order) the set-up prefetches F, sigma and C.
+inline constexpr int prefetch_ahead = 32;
+
+/// What the set-up stores per particle of a chunk.
+struct ChunkSetup {
+  alignas(64) Lanes8 record[chunk][4];  // u_0, A_0, A_1, A_2 (record lanes: m, m v, f, 0)
+  alignas(64) Real w[3][S::width][chunk];
+  alignas(64) std::int32_t cell[chunk];  // local-grid index of the stencil base
+};
+
+/// Set-up of eight particles (lanes) into out[k .. k + 7].
+template <bool Momentum, bool Force>
+inline void setup_eight(const EightRecords& r, const grid::GridGeometry<3>& geo, Real inv_h, Real force_factor,
+                        const std::array<int, 3>& corner, ChunkSetup& out, int k) {
+  using Ln = DepositLanes<3, false>;
+  const Real h = geo.cell_size;
+  Lanes8 x[3], base[3], f[3], d0[3];
+  load_vec3_lanes8(r.x, x);
+  stencil_bases<S>(x, geo.origin, inv_h, base, f);
+  local_cells(base, corner, out.cell + k);
+  for (int a = 0; a < 3; ++a) {
+    Lanes8 w[S::width], dw[S::width];
+    S::weights_of_fraction(f[a], w, dw);
+    for (int o = 0; o < S::width; ++o) store_lanes(w[o], out.w[a][o] + k);
+    d0[a] = (geo.origin[a] + h * base[a]) - x[a];  // GridGeometry::node_position - x_p
+  }
+  // The record lanes as vectors over the eight particles: rec[e][lane] for e = 0 (u_0), 1 .. 3 (A_a).
+  Lanes8 rec[4][8]{};
+  if constexpr (Momentum) {
+    Lanes8 m, v[3], C[9];
+    std::memcpy(&m, r.m, sizeof m);
+    load_vec3_lanes8(r.v, v);
+    load_lanes8(r.C, C);
+    rec[0][Ln::mass] = m;
+    for (int c = 0; c < 3; ++c) rec[0][Ln::momentum + c] = m * v[c];
+    for (int a = 0; a < 3; ++a)
+      for (int c = 0; c < 3; ++c) rec[1 + a][Ln::momentum + c] = m * C[3 * c + a];
+  }
+  if constexpr (Force) {
+    Lanes8 F[9], sigma[9], v0;
+    load_lanes8(r.F, F);
+    load_lanes8(r.sigma, sigma);
+    std::memcpy(&v0, r.volume0, sizeof v0);
+    const Lanes8 scale = (v0 * det_lanes8(F)) * force_factor;  // -V_p / (D_p h^2), V_p = J V0
+    for (int a = 0; a < 3; ++a)
+      for (int c = 0; c < 3; ++c) rec[1 + a][Ln::force + c] = sigma[3 * c + a] * scale;
+  }
+  for (int a = 0; a < 3; ++a)  // u_0 += d0_a A_a
+    for (int e = 0; e < 8; ++e) rec[0][e] += d0[a] * rec[1 + a][e];
+  for (int q = 0; q < 4; ++q) {
+    transpose8(rec[q]);  // rec[q][l]: record q of particle l
+    for (int l = 0; l < 8; ++l) out.record[k + l][q] = rec[q][l];
+  }
+}
+
+/// The P2G pass (see the file comment); same contract as p2g_kernel for MLS with bspline2.
+template <Deposit What>
+void p2g(const particles::ParticleSet<3>& p, grid::ParticleBlocks<3>& blocks, grid::Grid<3>& g) {
+  constexpr bool momentum = deposits_momentum(What), force = deposits_force(What);
+  using V = Lanes<DepositLanes<3, false>::count>;
+  static_assert(sizeof(V) == sizeof(Lanes8));
+  const Real h = g.geometry.cell_size;
+  const Real inv_h = Real(1) / h;
+  const Real force_factor = Real(-1) / (S::inertia * h * h);
+  blocks.reached.resize(blocks.bins.size());
+  grid::for_each_bin_by_colour(blocks, [&](std::size_t q) {
+    static thread_local std::vector<V> local;
+    static thread_local ChunkSetup setup;
+    ensure_size(local, LocalGrid<3>::size);
+    const auto& bin = blocks.bins[q];
+    const auto corner = LocalGrid<3>::corner(bin.coord);
+    NodeBox<3> box;
+    int current = -1;
+    const std::uint32_t* order = blocks.order.data();
+    for (std::size_t j0 = bin.begin; j0 < bin.end; j0 += chunk) {
+      const int n = static_cast<int>(std::min<std::size_t>(bin.end - j0, chunk));
+      for (int k = 0; k < n; k += 8) {
+        const std::uint32_t* idx = order + j0 + static_cast<std::size_t>(k);
+        if (j0 + static_cast<std::size_t>(k) + prefetch_ahead + 8 <= bin.end) {
+          const std::uint32_t* next = idx + prefetch_ahead;
+          if (eight_consecutive(next)) {
+            if constexpr (force) {
+              prefetch_read_range(&p.deformation[next[0]], 8);
+              prefetch_read_range(&p.stress[next[0]], 8);
+            }
+            if constexpr (momentum) prefetch_read_range(&p.affine[next[0]], 8);
+          } else {
+            for (int l = 0; l < 8; ++l) {
+              if constexpr (force) {
+                prefetch_read(p.deformation[next[l]]);
+                prefetch_read(p.stress[next[l]]);
+              }
+              if constexpr (momentum) prefetch_read(p.affine[next[l]]);
+            }
+          }
+        }
+        EightCopy copy;
+        const EightRecords r = (k + 8 <= n && eight_consecutive(idx))
+                                   ? records_at(p, idx[0], false, true)
+                                   : gather_eight<momentum, force, false, momentum>(p, idx, std::min(8, n - k), copy);
+        setup_eight<momentum, force>(r, g.geometry, inv_h, force_factor, corner, setup, k);
+      }
+      for (int k = 0; k < n; ++k) {
+        const int cell = setup.cell[k];
+        if (cell != current) {
+          box.add(local_coordinates(cell), {0, 0, 0}, S::width);
+          current = cell;
+        }
+        shape::Weights<3, S> wt;
+        for (int a = 0; a < 3; ++a)
+          for (int o = 0; o < S::width; ++o) wt.w[a][o] = setup.w[a][o][k];
+        const Lanes8* rec = setup.record[k];
+        const V column[3] = {rec[1], rec[2], rec[3]};
+        const V none[3]{};
+        separable_scatter<3, S, 8, true, false>(wt, local.data() + cell, Real(1), rec[0], V{}, column, none, h);
+      }
+    }
+    add_local_grid<3, What, false>(bin, box, local, g);
+    blocks.reached[q] = box;
+    return no_failure;
+  });
+}
+
+}  // namespace materia::transfer::mls_lanes
