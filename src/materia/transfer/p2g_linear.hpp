@@ -1,7 +1,8 @@
-// P2G for linear shape functions in 3D without affine terms (PIC, FLIP), the particles of a cell at
-// a time. All particles in one cell reach the same 2 x 2 x 2 nodes, so their contributions are
-// summed in registers, node n of the stencil in vector lane n, and each local-grid record is
-// updated once per run of particles in the same cell instead of once per particle.
+// P2G for linear shape functions in 3D without affine terms (PIC and FLIP, and the force pass of
+// USF with any transfer), the particles of a cell at a time. All particles in one cell reach the
+// same 2 x 2 x 2 nodes, so their contributions are summed in registers, node n of the stencil in
+// vector lane n, and each local-grid record is updated once per run of particles in the same cell
+// instead of once per particle.
 //
 // Per chunk of a bin's particles, two passes:
 // 1. set-up, eight particles per vector lane: the cell and the fractions f = xi - floor(xi), m,
