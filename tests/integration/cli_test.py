@@ -285,6 +285,10 @@ def case_threads_2d(tmp):
 def case_threads_3d(tmp):
     compare_threads(tmp, scene_3d(), "flip_bspline2", 25)
     compare_threads(tmp, scene_3d(shape="cpdi", transfer="pic", scheme="usl"), "pic_cpdi", 20)
+    # The P2G passes with their set-up in vector lanes (transfer/p2g_linear.hpp, p2g_mls.hpp).
+    compare_threads(tmp, scene_3d(shape="linear", transfer="flip", scheme="usl"), "flip_linear", 25)
+    compare_threads(tmp, scene_3d(shape="linear", transfer="apic", scheme="usf"), "apic_linear_usf", 20)
+    compare_threads(tmp, scene_3d(transfer="mls", scheme="usl"), "mls_bspline2", 25)
 
 
 def case_threads_energy(tmp):
@@ -294,11 +298,27 @@ def case_threads_energy(tmp):
         check(x.read() == y.read(), "energy.csv differs between --threads 1 and --threads 2")
 
 
+def last_kinetic_energy(out):
+    with open(os.path.join(out, "energy.csv")) as f:
+        rows = list(csv.DictReader(f))
+    return float(rows[-1]["kinetic_energy"])
+
+
 def case_threads_single(tmp):
-    # The single-precision build keeps the thread-count independence.
+    # The single-precision build keeps the thread-count independence, also in the P2G passes that
+    # run in vector lanes (linear FLIP, bspline2 MLS), and ends near the double-precision run.
     text = scene_3d().replace('scheme = "musl"', 'scheme = "musl"\nprecision = "single"')
     out = compare_threads(tmp, text, "single", 20)
     check(read_json(os.path.join(out[0], "run.json"))["precision"] == "single", "run.json does not say single")
+    for label, kw in (("linear", dict(shape="linear", transfer="flip", scheme="usl")),
+                      ("mls", dict(transfer="mls", scheme="usl"))):
+        double = scene_3d(**kw)
+        single = double.replace('scheme = "usl"', 'scheme = "usl"\nprecision = "single"')
+        d = compare_threads(tmp, double, "double_" + label, 20)[0]
+        s = compare_threads(tmp, single, "single_" + label, 20)[0]
+        kd, ks = last_kinetic_energy(d), last_kinetic_energy(s)
+        check(kd > 0 and abs(ks - kd) <= 1e-4 * kd,
+              "%s: kinetic energy after 20 steps %.9g in single against %.9g in double" % (label, ks, kd))
 
 
 def case_threads_contact(tmp):
