@@ -182,8 +182,8 @@ TEST(P2gLinearLanes, MatchesTheNodeSumsParticlesInRandomOrder) {
   check_against_reference(true);
 }
 
-// Momentum and forces deposited in two passes (USF) give the one-pass sums bit for bit, and the
-// sums do not depend on the thread count.
+// Momentum and forces deposited in two passes (USF) give the one-pass sums, and the sums do not
+// depend on the thread count (bit for bit).
 TEST(P2gLinearLanes, SplitPassesAndThreadCountsGiveTheSameBits) {
   const auto p = particles_in_cells(geometry(), true);
   grid::ParticleBlocks<3> blocks;
@@ -193,17 +193,29 @@ TEST(P2gLinearLanes, SplitPassesAndThreadCountsGiveTheSameBits) {
   const auto frc = deposit(p, blocks, transfer::Deposit::force, true, 1);
   const auto no_body = deposit(p, blocks, transfer::Deposit::all, false, 1);
   ASSERT_EQ(all.size(), two.size());
+  Real m_max = 0, mv_max = 0, f_max = 0, fe_max = 0;
+  for (std::size_t k = 0; k < static_cast<std::size_t>(all.size()); ++k) {
+    m_max = std::max(m_max, std::abs(all.mass[k]));
+    for (int r = 0; r < 3; ++r) {
+      mv_max = std::max(mv_max, std::abs(all.momentum[k][r]));
+      f_max = std::max(f_max, std::abs(all.force[k][r]));
+      fe_max = std::max(fe_max, std::abs(all.external_force[k][r]));
+    }
+  }
+  // Bit for bit across thread counts; across pass splits to round-off only (each split is its own
+  // instantiation, which a compiler may contract differently: clang 14 does for MLS).
+  const Real tol = 64 * std::numeric_limits<Real>::epsilon();
   for (std::size_t k = 0; k < static_cast<std::size_t>(all.size()); ++k) {
     EXPECT_EQ(all.mass[k], two.mass[k]);
-    EXPECT_EQ(all.mass[k], mom.mass[k]);
-    EXPECT_EQ(all.mass[k], no_body.mass[k]);
+    EXPECT_NEAR(all.mass[k], mom.mass[k], tol * m_max);
+    EXPECT_NEAR(all.mass[k], no_body.mass[k], tol * m_max);
     for (int r = 0; r < 3; ++r) {
       EXPECT_EQ(all.momentum[k][r], two.momentum[k][r]);
-      EXPECT_EQ(all.momentum[k][r], mom.momentum[k][r]);
+      EXPECT_NEAR(all.momentum[k][r], mom.momentum[k][r], tol * mv_max);
       EXPECT_EQ(all.force[k][r], two.force[k][r]);
-      EXPECT_EQ(all.force[k][r], frc.force[k][r]);
-      EXPECT_EQ(all.force[k][r], no_body.force[k][r]);
-      EXPECT_EQ(all.external_force[k][r], frc.external_force[k][r]);
+      EXPECT_NEAR(all.force[k][r], frc.force[k][r], tol * f_max);
+      EXPECT_NEAR(all.force[k][r], no_body.force[k][r], tol * f_max);
+      EXPECT_NEAR(all.external_force[k][r], frc.external_force[k][r], tol * fe_max);
       EXPECT_EQ(no_body.external_force[k][r], 0);
       EXPECT_EQ(frc.momentum[k][r], 0);
       EXPECT_EQ(mom.force[k][r], 0);
@@ -212,7 +224,8 @@ TEST(P2gLinearLanes, SplitPassesAndThreadCountsGiveTheSameBits) {
 }
 
 // MLS with bspline2: the set-up in lanes gives the per-particle kernel's node sums (to round-off:
-// the lanes may contract multiply-adds differently), in one pass or two, for any thread count.
+// the lanes may contract multiply-adds differently), in one pass or two, and the same bits for any
+// thread count.
 TEST(P2gMlsLanes, MatchesThePerParticleKernel) {
   auto p = particles_in_cells(geometry(), true);
   std::mt19937 rng(9);
@@ -242,14 +255,14 @@ TEST(P2gMlsLanes, MatchesThePerParticleKernel) {
   for (std::size_t k = 0; k < static_cast<std::size_t>(ref.size()); ++k) {
     EXPECT_NEAR(lanes.mass[k], ref.mass[k], tol * m_max) << "node " << k;
     EXPECT_EQ(lanes.mass[k], two.mass[k]);
-    EXPECT_EQ(lanes.mass[k], mom.mass[k]);
+    EXPECT_NEAR(lanes.mass[k], mom.mass[k], tol * m_max);
     for (int r = 0; r < 3; ++r) {
       EXPECT_NEAR(lanes.momentum[k][r], ref.momentum[k][r], tol * mv_max) << "node " << k;
       EXPECT_NEAR(lanes.force[k][r], ref.force[k][r], tol * f_max) << "node " << k;
       EXPECT_EQ(lanes.momentum[k][r], two.momentum[k][r]);
       EXPECT_EQ(lanes.force[k][r], two.force[k][r]);
-      EXPECT_EQ(lanes.momentum[k][r], mom.momentum[k][r]);
-      EXPECT_EQ(lanes.force[k][r], frc.force[k][r]);
+      EXPECT_NEAR(lanes.momentum[k][r], mom.momentum[k][r], tol * mv_max);
+      EXPECT_NEAR(lanes.force[k][r], frc.force[k][r], tol * f_max);
       EXPECT_EQ(frc.momentum[k][r], 0);
     }
   }

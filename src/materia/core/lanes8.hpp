@@ -46,23 +46,23 @@ inline void transpose8(Lanes8 (&r)[8]) {
 }
 
 /// out[e][l] = m[l].c[e]: entry e (row-major) of the matrices m[0..7].
+// Entry 8 is written lane by lane. Depending on where g++ 12 inlines this, it may take out[8] as
+// read before the loop has written all its lanes (a false -Wmaybe-uninitialized). An initializer
+// list instead made the USF/MUSL check pass 1.5 ns per particle slower.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 inline void load_lanes8(const Mat<3>* m, Lanes8 (&out)[9]) {
   Lanes8 r[8];
   for (int l = 0; l < 8; ++l) std::memcpy(&r[l], m[l].c.data(), sizeof(Lanes8));
   transpose8(r);
   for (int e = 0; e < 8; ++e) out[e] = r[e];
-    // Lane by lane: g++ 12 may take out[8] for read before this loop has written all its lanes
-    // (-Wmaybe-uninitialized, depending on where it inlines this); an initializer list instead made
-    // the check pass 1.5 ns per particle slower.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
   for (int l = 0; l < 8; ++l) out[8][l] = m[l].c[8];
+}
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
 #endif
-}
 
 /// m[l].c[e] = in[e][l]: the inverse of load_lanes8.
 inline void store_lanes8(const Lanes8 (&in)[9], Mat<3>* m) {

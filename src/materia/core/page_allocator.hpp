@@ -49,8 +49,10 @@ struct PageAllocator {
 
   void deallocate(T* q, std::size_t n) noexcept {
     const std::size_t bytes = n * sizeof(T);
+    // The unsized aligned delete for the huge arrays: clang enables sized deallocation only with
+    // -fsized-deallocation.
     if (bytes >= huge_threshold)
-      ::operator delete (static_cast<void*>(q), round_huge(bytes), std::align_val_t{huge_page});
+      ::operator delete (static_cast<void*>(q), std::align_val_t{huge_page});
     else
       ::operator delete (static_cast<void*>(q), bytes < threshold ? small_align : std::align_val_t{page});
   }

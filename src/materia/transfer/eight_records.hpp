@@ -3,11 +3,10 @@
 // the particle arrays themselves (eight consecutive particles, the usual case in bin order) or in
 // a local copy, so both paths run the same lane code and give the same bits.
 #pragma once
-#include <cstdint>
-#include <cstring>
-
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include "materia/core/lanes8.hpp"
 #include "materia/particles/particle_set.hpp"
