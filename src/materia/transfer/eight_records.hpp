@@ -3,12 +3,14 @@
 // the particle arrays themselves (eight consecutive particles, the usual case in bin order) or in
 // a local copy, so both paths run the same lane code and give the same bits.
 #pragma once
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 
 #include "materia/core/lanes8.hpp"
+#include "materia/core/prefetch.hpp"
 #include "materia/particles/particle_set.hpp"
 #include "materia/transfer/local_grid.hpp"
 
@@ -63,6 +65,42 @@ inline EightRecords records_at(const particles::ParticleSet<3>& p, std::size_t i
           &p.stress[i],
           body ? &p.body_force[i] : nullptr,
           affine ? &p.affine[i] : nullptr};
+}
+
+/// For each eight of a chunk's particles index[0 .. n) (the last block may be short), in order:
+/// prefetch F and sigma (Force) and C (Affine) of the eight particles `Ahead` places on, where
+/// those are among the `available` particles left in the bin from index[0] on, then call
+/// fn(records, k) with the records of index[k ..] in place (eight consecutive particles) or copied.
+template <bool Momentum, bool Force, bool Body, bool Affine, int Ahead, class Fn>
+inline void for_each_eight(const particles::ParticleSet<3>& p, const std::uint32_t* index, int n, std::size_t available,
+                           Fn&& fn) {
+  for (int k = 0; k < n; k += 8) {
+    const std::uint32_t* idx = index + k;
+    if constexpr (Force || Affine)
+      if (static_cast<std::size_t>(k + Ahead + 8) <= available) {
+        const std::uint32_t* next = idx + Ahead;
+        if (eight_consecutive(next)) {
+          if constexpr (Force) {
+            prefetch_read_range(&p.deformation[next[0]], 8);
+            prefetch_read_range(&p.stress[next[0]], 8);
+          }
+          if constexpr (Affine) prefetch_read_range(&p.affine[next[0]], 8);
+        } else {
+          for (int l = 0; l < 8; ++l) {
+            if constexpr (Force) {
+              prefetch_read(p.deformation[next[l]]);
+              prefetch_read(p.stress[next[l]]);
+            }
+            if constexpr (Affine) prefetch_read(p.affine[next[l]]);
+          }
+        }
+      }
+    EightCopy copy;
+    const EightRecords r = (k + 8 <= n && eight_consecutive(idx))
+                               ? records_at(p, idx[0], Body, Affine)
+                               : gather_eight<Momentum, Force, Body, Affine>(p, idx, std::min(8, n - k), copy);
+    fn(r, k);
+  }
 }
 
 /// v into to[0 .. 8).

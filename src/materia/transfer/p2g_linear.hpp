@@ -141,29 +141,12 @@ void p2g(const particles::ParticleSet<3>& p, grid::ParticleBlocks<3>& blocks, gr
     const std::uint32_t* order = blocks.order.data();
     for (std::size_t j0 = bin.begin; j0 < bin.end; j0 += chunk) {
       const int n = static_cast<int>(std::min<std::size_t>(bin.end - j0, chunk));
-      for (int k = 0; k < n; k += 8) {
-        const std::uint32_t* idx = order + j0 + static_cast<std::size_t>(k);
-        // F and sigma of the eight particles 32 places ahead (32 ahead gave 13.1-13.5 ns on the
-        // linear deck, 8 ahead 14.4-14.7, 16 ahead 13.6-13.9, none 18.6).
-        if constexpr (force)
-          if (j0 + static_cast<std::size_t>(k) + prefetch_ahead + 8 <= bin.end) {
-            const std::uint32_t* next = idx + prefetch_ahead;
-            if (eight_consecutive(next)) {
-              prefetch_read_range(&p.deformation[next[0]], 8);
-              prefetch_read_range(&p.stress[next[0]], 8);
-            } else {
-              for (int l = 0; l < 8; ++l) {
-                prefetch_read(p.deformation[next[l]]);
-                prefetch_read(p.stress[next[l]]);
-              }
-            }
-          }
-        EightCopy copy;
-        const EightRecords r = (k + 8 <= n && eight_consecutive(idx))
-                                   ? records_at(p, idx[0], body, false)
-                                   : gather_eight<momentum, force, body, false>(p, idx, std::min(8, n - k), copy);
-        setup_eight<momentum, force, body>(r, g.geometry.origin, inv_h, corner, terms, k);
-      }
+      // F and sigma prefetched 32 particles ahead (32 ahead gave 13.1-13.5 ns on the linear deck,
+      // 8 ahead 14.4-14.7, 16 ahead 13.6-13.9, none 18.6).
+      for_each_eight<momentum, force, body, false, prefetch_ahead>(
+          p, order + j0, n, bin.end - j0, [&](const EightRecords& r, int k) {
+            setup_eight<momentum, force, body>(r, g.geometry.origin, inv_h, corner, terms, k);
+          });
       for (int k = 0; k < n; ++k) {
         if (terms.cell[k] != current) {
           flush();

@@ -110,32 +110,10 @@ void p2g(const particles::ParticleSet<3>& p, grid::ParticleBlocks<3>& blocks, gr
     const std::uint32_t* order = blocks.order.data();
     for (std::size_t j0 = bin.begin; j0 < bin.end; j0 += chunk) {
       const int n = static_cast<int>(std::min<std::size_t>(bin.end - j0, chunk));
-      for (int k = 0; k < n; k += 8) {
-        const std::uint32_t* idx = order + j0 + static_cast<std::size_t>(k);
-        if (j0 + static_cast<std::size_t>(k) + prefetch_ahead + 8 <= bin.end) {
-          const std::uint32_t* next = idx + prefetch_ahead;
-          if (eight_consecutive(next)) {
-            if constexpr (force) {
-              prefetch_read_range(&p.deformation[next[0]], 8);
-              prefetch_read_range(&p.stress[next[0]], 8);
-            }
-            if constexpr (momentum) prefetch_read_range(&p.affine[next[0]], 8);
-          } else {
-            for (int l = 0; l < 8; ++l) {
-              if constexpr (force) {
-                prefetch_read(p.deformation[next[l]]);
-                prefetch_read(p.stress[next[l]]);
-              }
-              if constexpr (momentum) prefetch_read(p.affine[next[l]]);
-            }
-          }
-        }
-        EightCopy copy;
-        const EightRecords r = (k + 8 <= n && eight_consecutive(idx))
-                                   ? records_at(p, idx[0], false, true)
-                                   : gather_eight<momentum, force, false, momentum>(p, idx, std::min(8, n - k), copy);
-        setup_eight<momentum, force>(r, g.geometry, inv_h, force_factor, corner, setup, k);
-      }
+      for_each_eight<momentum, force, false, momentum, prefetch_ahead>(
+          p, order + j0, n, bin.end - j0, [&](const EightRecords& r, int k) {
+            setup_eight<momentum, force>(r, g.geometry, inv_h, force_factor, corner, setup, k);
+          });
       for (int k = 0; k < n; ++k) {
         const int cell = setup.cell[k];
         if (cell != current) {
