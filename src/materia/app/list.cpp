@@ -2,6 +2,7 @@
 #include "materia/app/list.hpp"
 
 #include <cstdio>
+#include <string>
 
 #include "materia/scene/material_catalog.hpp"
 #include "materia/scene/scene.hpp"
@@ -24,11 +25,24 @@ void row(const char* name, const char* text) {
 int list(const std::string& topic) {
   if (topic == "materials") {
     std::printf("Material models ([[material]] model = NAME); every model needs name and density:\n");
-    for (const auto& m : scene::material_catalog()) {
-      std::printf("\n%s  (dimensions %s)\n  %s\n", m.name.c_str(), m.dimensions.c_str(), m.summary.c_str());
+    auto print_params = [](const scene::ModelInfo& m) {
       for (const auto& p : m.params)
-        std::printf("    %-16s %-8s %s%s\n", p.key.c_str(), p.unit.c_str(), p.meaning.c_str(),
+        std::printf("    %-18s %-8s %s%s\n", p.key.c_str(), p.unit.c_str(), p.meaning.c_str(),
                     p.default_value.empty() ? "" : (" [default " + p.default_value + "]").c_str());
+      for (const auto& f : m.state) std::printf("    (state: output field %s)\n", f.c_str());
+    };
+    std::string kind;
+    for (const auto& m : scene::material_catalog()) {
+      if (m.kind != kind) {
+        kind = m.kind;
+        std::printf("\n%s of model = \"solid\" ([material.%s] model = NAME):\n",
+                    kind == "eos" ? "Equations of state" : "Strength models", kind.c_str());
+      }
+      if (m.kind.empty())
+        std::printf("\n%s  (dimensions %s)\n  %s\n", m.name.c_str(), m.dimensions.c_str(), m.summary.c_str());
+      else
+        std::printf("\n  %s\n  %s\n", m.name.c_str(), m.summary.c_str());
+      print_params(m);
     }
     std::printf(
         "\nElastic constants: exactly one pair of youngs_modulus + poisson_ratio, bulk_modulus + shear_modulus,\n"

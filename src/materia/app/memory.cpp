@@ -9,6 +9,7 @@
 #include "materia/core/error.hpp"
 #include "materia/grid/grid.hpp"
 #include "materia/particles/particle_set.hpp"
+#include "materia/scene/material_catalog.hpp"
 #include "materia/scene/obstacle_lattice.hpp"
 #include "materia/scene/scene.hpp"
 
@@ -23,10 +24,12 @@ MemoryEstimate estimate_memory(const scene::Scene& s) {
   const double node_bytes = D == 1   ? grid::Grid<1>::bytes_per_node()
                             : D == 2 ? grid::Grid<2>::bytes_per_node()
                                      : grid::Grid<3>::bytes_per_node();
+  double history_bytes = 0;  // the models' state columns (materials/model.hpp)
+  for (const auto& f : scene::state_fields_of(s.materials)) history_bytes += f.components * double(sizeof(Real));
   const double particle_bytes = (D == 1   ? particles::ParticleSet<1>::bytes_per_particle()
                                  : D == 2 ? particles::ParticleSet<2>::bytes_per_particle()
                                           : particles::ParticleSet<3>::bytes_per_particle()) +
-                                400.0;  // one output frame: ~40 numbers, base64 encoded
+                                history_bytes + 400.0;  // one output frame: ~40 numbers, base64 encoded
   // The grid is sparse: blocks of 8^D nodes where particles are (grid/grid.hpp), plus a 4-byte
   // slot per block of the whole domain and per particle block (the tables of the sort). The
   // blocks are estimated from each body's bounding box at the start, one block of margin each way.

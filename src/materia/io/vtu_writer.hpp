@@ -132,6 +132,15 @@ std::string particles_vtu(const particles::ParticleSet<D>& p, const std::set<std
     for (std::size_t k = 0; k < n; ++k) scalar[k] = p.strain_energy[at(k)] / p.volume0[at(k)];
     detail::data_array(s, "strain_energy_density", 1, scalar);
   }
+  // The models' history (particles::Column), by name.
+  for (const auto& c : p.columns) {
+    if (!want(c.name.c_str())) continue;
+    const auto k = static_cast<std::size_t>(c.components);
+    std::vector<double> v(n * k);
+    for (std::size_t j = 0; j < n; ++j)
+      for (std::size_t a = 0; a < k; ++a) v[j * k + a] = c.values[at(j) * k + a];
+    detail::data_array(s, c.name.c_str(), c.components, v);
+  }
   s << "      </PointData>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
   return s.str();
 }

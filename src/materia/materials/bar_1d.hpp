@@ -2,7 +2,7 @@
 #pragma once
 #include <cmath>
 
-#include "materia/materials/point_state.hpp"
+#include "materia/materials/model.hpp"
 
 namespace materia::materials {
 
@@ -11,9 +11,15 @@ namespace materia::materials {
 /// are exact at any amplitude. Cauchy stress sigma = P F / J = P in 1D.
 struct LinearInF {
   static constexpr const char* name = "linear_in_f";
+  static constexpr const char* summary = "1D benchmark: P = E (F - 1)";
   struct Params {
     Real density = 0;         ///< kg/m^3
     Real youngs_modulus = 0;  ///< Pa, E
+  };
+  static constexpr bool one_dimensional = true;
+  static constexpr Param<Params> params[] = {
+      {"density", "kg/m^3", "reference density rho0", required, positive, &Params::density},
+      {"youngs_modulus", "Pa", "E", required, positive, &Params::youngs_modulus},
   };
   template <int D>
   static void update(const Params& p, Real /*dt*/, PointState<D>& s) {
@@ -33,9 +39,15 @@ struct LinearInF {
 /// With it the single-point problem of VERIFICATION.md V2 has a closed form.
 struct Hencky1D {
   static constexpr const char* name = "hencky_1d";
+  static constexpr const char* summary = "1D benchmark: Kirchhoff stress tau = E ln F";
   struct Params {
     Real density = 0;         ///< kg/m^3
     Real youngs_modulus = 0;  ///< Pa, E
+  };
+  static constexpr bool one_dimensional = true;
+  static constexpr Param<Params> params[] = {
+      {"density", "kg/m^3", "reference density rho0", required, positive, &Params::density},
+      {"youngs_modulus", "Pa", "E", required, positive, &Params::youngs_modulus},
   };
   template <int D>
   static void update(const Params& p, Real /*dt*/, PointState<D>& s) {

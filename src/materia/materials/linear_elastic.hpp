@@ -2,6 +2,8 @@
 #pragma once
 #include <cmath>
 
+#include "materia/materials/elastic_constants.hpp"
+#include "materia/materials/model.hpp"
 #include "materia/materials/point_state.hpp"
 
 namespace materia::materials {
@@ -17,6 +19,17 @@ struct LinearElastic {
     Real lambda = 0;   ///< Pa, first Lame parameter
     Real mu = 0;       ///< Pa, shear modulus
   };
+  static constexpr const char* summary = "small-strain isotropic elasticity, Jaumann stress rate (objective)";
+  static constexpr auto params = join(std::array<Param<Params>, 1>{{{"density", "kg/m^3", "reference density rho0", required,
+                                                                     positive, &Params::density}}},
+                                      elastic_constant_keys<Params>());
+  static Params read(const ParamSource& src) {
+    Params p = read_declared<Params>(src, params);
+    const Lame l = read_lame(src);
+    p.lambda = l.lambda;
+    p.mu = l.mu;
+    return p;
+  }
 
   template <int D>
   static void update(const Params& p, Real dt, PointState<D>& s) {

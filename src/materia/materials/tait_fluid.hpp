@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "materia/materials/point_state.hpp"
+#include "materia/materials/model.hpp"
 
 namespace materia::materials {
 
@@ -23,6 +23,19 @@ struct TaitFluid {
     Real gamma = 7;         ///< dimensionless exponent
     Real viscosity = 0;     ///< Pa s, dynamic viscosity eta
   };
+  static constexpr const char* summary =
+      "weakly compressible Newtonian fluid: p = (K/gamma)[(rho/rho0)^gamma - 1], sigma = -p I + 2 eta dev(D)";
+  static constexpr Param<Params> params[] = {
+      {"density", "kg/m^3", "rest density rho0", required, positive, &Params::density},
+      {"bulk_modulus", "Pa", "K = rho0 c0^2", required, positive, &Params::bulk_modulus},
+      {"gamma", "-", "Tait exponent", 7, {1, no_bound}, &Params::gamma},
+      {"viscosity", "Pa s", "dynamic viscosity eta", 0, non_negative, &Params::viscosity},
+  };
+  static Params read(const ParamSource& src) {
+    Params p = read_declared<Params>(src, params);
+    if (p.gamma == 1) p.gamma = 1 + 1e-9;  // the energy formula's limit
+    return p;
+  }
 
   static Real pressure(const Params& p, Real J) { return p.bulk_modulus / p.gamma * (std::pow(J, -p.gamma) - 1); }
 

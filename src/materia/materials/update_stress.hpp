@@ -10,6 +10,7 @@
 #include "materia/core/prefetch.hpp"
 #include "materia/core/vector_math.hpp"
 #include "materia/materials/material.hpp"
+#include "materia/materials/state_columns.hpp"
 #include "materia/particles/particle_set.hpp"
 
 namespace materia::materials {
@@ -50,6 +51,17 @@ inline void update_point(const typename Model::Params& params, particles::Partic
   advance_deformation<Model>(p, i, L, dt);
   PointState<D> s = point_state(p, i, L);
   Model::update(params, dt, s);
+}
+
+/// F = (I + dt L) F, the stress and the history (State) of particle i with a Model that has one.
+template <class Model, int D>
+inline void update_point(const typename Model::Params& params, particles::ParticleSet<D>& p, std::size_t i,
+                         const Mat<D>& L, Real dt, const StateColumns<Model, D>& columns) {
+  advance_deformation<Model>(p, i, L, dt);
+  PointState<D> s = point_state(p, i, L);
+  State<Model> st = columns.load(i);
+  Model::update(params, dt, s, st);
+  columns.store(i, st);
 }
 
 /// Models whose stress needs ln J: their update takes J and ln J, and the logs of a chunk of
@@ -183,6 +195,10 @@ void update_stress_of(const Material& m, particles::ParticleSet<D>& p, const I* 
         using Model = typename ModelOf<std::decay_t<decltype(params)>>::type;
         if constexpr (is_one_dimensional<Model> && D != 1) {
           // rejected when the scene loads
+        } else if constexpr (has_state<Model>) {
+          const StateColumns<Model, D> columns(p);
+          for (std::size_t k = 0; k < n; ++k)
+            update_point<Model>(params, p, static_cast<std::size_t>(index[k]), gradient(k), dt, columns);
         } else if constexpr (updates_in_lanes<Model, D>) {
           constexpr std::size_t w = N;
           std::size_t done = 0;                 // index[0 .. done) updated

@@ -4,6 +4,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <string>
+#include <string_view>
 #include <type_traits>
 #include <vector>
 
@@ -15,6 +17,15 @@ namespace materia::particles {
 /// A per-particle array (PageAllocator: each large array starts a page).
 template <class T>
 using Array = std::vector<T, PageAllocator<T>>;
+
+/// A per-particle history variable of the material models (materials::StateField), by name:
+/// `components` Reals per particle (particle i at [i * components, (i + 1) * components)), zero
+/// when a particle is added. Models that declare the same name share the column.
+struct Column {
+  std::string name;
+  int components = 1;
+  Array<Real> values;
+};
 
 /// All particles of a run. Every array has size(); fields are in SI units, current configuration
 /// unless named otherwise.
@@ -36,7 +47,8 @@ struct ParticleSet {
   Array<Mat<D>> domain0;            ///< m, half-domain vectors r_a^0 as columns (GIMP, CPDI only)
   Array<Vec<D>> body_force;         ///< m/s^2, body force per unit mass (only with loads)
   Array<Real> strain_energy;        ///< J, stored energy of the particle V0 W
-  Array<Real> dissipated_energy;    ///< J, energy dissipated by viscosity so far
+  Array<Real> dissipated_energy;    ///< J, energy dissipated by viscosity and plasticity so far
+  std::vector<Column> columns;      ///< the models' history (plastic strain, ...), by name
 
   /// Whether domain0 is stored (the shapes that read a particle domain: gimp, cpgimp, cpdi).
   bool keep_domain = true;
@@ -68,6 +80,27 @@ struct ParticleSet {
     if (keep_domain) domain0.push_back(half_domain);
     strain_energy.push_back(0);
     dissipated_energy.push_back(0);
+    for (Column& c : columns) c.values.resize(c.values.size() + static_cast<std::size_t>(c.components), Real(0));
+  }
+
+  /// The column named `name`, or null.
+  Column* column(std::string_view name) {
+    for (Column& c : columns)
+      if (c.name == name) return &c;
+    return nullptr;
+  }
+  const Column* column(std::string_view name) const { return const_cast<ParticleSet*>(this)->column(name); }
+  /// Add a zero column for every particle (no-op when one of that name exists).
+  void add_column(std::string_view name, int components) {
+    if (column(name)) return;
+    columns.push_back({std::string(name), components, {}});
+    columns.back().values.assign(size() * static_cast<std::size_t>(components), Real(0));
+  }
+  /// Bytes per particle held by the columns.
+  std::size_t column_bytes() const {
+    std::size_t b = 0;
+    for (const Column& c : columns) b += static_cast<std::size_t>(c.components) * sizeof(Real);
+    return b;
   }
 
   /// Bytes held per particle (for the memory estimate), without the optional domain and L.
@@ -81,29 +114,38 @@ struct ParticleSet {
   /// added.
   template <class Scratch>
   void permute(const std::vector<std::uint32_t>& order, Scratch& scratch) {
-    auto apply = [&](auto& v) {
-      using T = typename std::remove_reference_t<decltype(v)>::value_type;
-      static_assert(std::is_trivially_copyable_v<T>);
-      if (v.size() != order.size() || v.empty()) return;  // an optional array that is not stored
-      if (scratch.size() < v.size() * sizeof(T)) scratch.resize(v.size() * sizeof(T));
+    // Gather `count` records of `bytes` each (count = order.size()) through the scratch.
+    auto gather = [&](void* data, std::size_t bytes_each) {
+      const std::size_t bytes = order.size() * bytes_each;
+      if (scratch.size() < bytes) scratch.resize(bytes);
       std::byte* out = scratch.data();
-      const auto n = static_cast<std::ptrdiff_t>(v.size());
+      const auto* src = static_cast<const std::byte*>(data);
+      const auto n = static_cast<std::ptrdiff_t>(order.size());
 #pragma omp parallel for schedule(static)
       for (std::ptrdiff_t j = 0; j < n; ++j)
-        std::memcpy(out + static_cast<std::size_t>(j) * sizeof(T), &v[order[static_cast<std::size_t>(j)]], sizeof(T));
-      const std::size_t bytes = v.size() * sizeof(T);
+        std::memcpy(out + static_cast<std::size_t>(j) * bytes_each, src + order[static_cast<std::size_t>(j)] * bytes_each,
+                    bytes_each);
       constexpr std::size_t piece = std::size_t(1) << 16;
       const auto pieces = static_cast<std::ptrdiff_t>((bytes + piece - 1) / piece);
-      auto* in = reinterpret_cast<std::byte*>(v.data());
+      auto* in = static_cast<std::byte*>(data);
 #pragma omp parallel for schedule(static)
       for (std::ptrdiff_t k = 0; k < pieces; ++k) {
         const std::size_t b = static_cast<std::size_t>(k) * piece;
         std::memcpy(in + b, out + b, std::min(piece, bytes - b));
       }
     };
+    auto apply = [&](auto& v) {
+      using T = typename std::remove_reference_t<decltype(v)>::value_type;
+      static_assert(std::is_trivially_copyable_v<T>);
+      if (v.size() != order.size() || v.empty()) return;  // an optional array that is not stored
+      gather(v.data(), sizeof(T));
+    };
     apply(id), apply(body), apply(material), apply(mass), apply(volume0), apply(position), apply(position0);
     apply(velocity), apply(affine), apply(velocity_gradient), apply(deformation), apply(stress), apply(domain0);
     apply(body_force), apply(strain_energy), apply(dissipated_energy);
+    for (Column& c : columns)
+      if (!order.empty() && c.values.size() == order.size() * static_cast<std::size_t>(c.components))
+        gather(c.values.data(), static_cast<std::size_t>(c.components) * sizeof(Real));
   }
 };
 

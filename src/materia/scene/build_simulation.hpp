@@ -6,6 +6,7 @@
 #include <string>
 
 #include "materia/core/error.hpp"
+#include "materia/scene/material_catalog.hpp"
 #include "materia/scene/obstacle_lattice.hpp"
 #include "materia/scene/scene.hpp"
 #include "materia/shape/kernels_1d.hpp"
@@ -298,6 +299,8 @@ std::unique_ptr<solver::Simulation<D>> build_simulation(const Scene& s) {
   // USL hands L from G2P to the fused stress update in a per-chunk buffer (transfer/g2p.hpp).
   sim->particles.keep_velocity_gradient = s.settings.scheme != transfer::Scheme::usl;
   seed_particles(s, *sim);
+  // The models' history, a zero column per state field (materials/model.hpp).
+  for (const auto& f : state_fields_of(s.materials)) sim->particles.add_column(f.name, f.components);
   build_fields(s, *sim);
   if constexpr (D == 3) build_obstacles(s, *sim);
   sim->groups = solver::group_by_material(*sim);

@@ -397,7 +397,10 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   s.output.energy_every = o.real("energy_every", "s", s.output.every / 10);
   o.non_negative("energy_every", s.output.energy_every);
   s.output.grid = o.boolean("grid", false);
-  const auto& all = particle_field_names();
+  std::vector<std::string> all = particle_field_names();
+  const std::vector<std::string> history = state_output_names();  // the models' state fields
+  all.insert(all.end(), history.begin(), history.end());
+  const auto held = state_fields_of(s.materials);
   const toml::node* f = o.get("fields");
   if (!f || (f->is_string() && f->value_or(std::string{}) == "all")) {
     if (!f) o.raw().insert("fields", "all");
@@ -408,6 +411,9 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
       if (!nm) o.fail("fields", "must be \"all\" or a list of field names");
       if (std::find(all.begin(), all.end(), *nm) == all.end())
         o.fail_at(&e, "unknown output field '" + *nm + "'" + suggestion(*nm, all));
+      if (std::find(history.begin(), history.end(), *nm) != history.end() &&
+          std::none_of(held.begin(), held.end(), [&](const auto& h) { return h.name == *nm; }))
+        o.fail_at(&e, "output field '" + *nm + "' is the state of a model that no [[material]] of this scene uses");
       s.output.fields.insert(*nm);
     }
   } else {

@@ -1,7 +1,10 @@
-// Material catalog and [[material]] parsing.
+// Material catalog and [[material]] parsing, both generated from the model registry.
 #include "materia/scene/material_catalog.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
 
 #include "materia/core/error.hpp"
 #include "materia/scene/suggest.hpp"
@@ -9,121 +12,196 @@
 namespace materia::scene {
 
 namespace {
-const std::vector<ParamInfo> elastic_params = {
-    {"density", "kg/m^3", "reference density rho0", ""},
-    {"youngs_modulus", "Pa", "Young's modulus E (with poisson_ratio)", ""},
-    {"poisson_ratio", "-", "Poisson's ratio nu, -1 < nu < 0.5 (with youngs_modulus)", ""},
-    {"bulk_modulus", "Pa", "bulk modulus K (with shear_modulus)", ""},
-    {"shear_modulus", "Pa", "shear modulus G = mu (with bulk_modulus or lame_lambda)", ""},
-    {"lame_lambda", "Pa", "first Lame parameter lambda (with shear_modulus)", ""},
-};
-const std::vector<ParamInfo> bar_params = {
-    {"density", "kg/m^3", "reference density rho0", ""},
-    {"youngs_modulus", "Pa", "E", ""},
+namespace mm = materials;
+
+/// A [[material]] table (or one of its parts) as a source of model parameters. Its keys are
+/// checked once the model is known (expect).
+class TableSource final : public mm::ParamSource {
+ public:
+  TableSource(toml::table& t, std::string file, std::string context)
+      : table_(t), file_(std::move(file)), context_(std::move(context)) {}
+  void expect(std::vector<std::string> keys) { reader_ = std::make_unique<TableReader>(table_, file_, context_, keys); }
+  bool has(const std::string& key) const override { return reader().has(key); }
+  Real real(const std::string& key, const char* unit) const override { return reader().real(key, unit); }
+  Real real(const std::string& key, const char* unit, Real fallback) const override {
+    return reader().real(key, unit, fallback);
+  }
+  std::string choice(const std::string& key, const std::vector<std::string>& choices,
+                     const std::string& fallback) const override {
+    return reader().choice(key, choices, fallback);
+  }
+  [[noreturn]] void fail(const std::string& key, const std::string& message) const override {
+    if (key.empty()) reader().fail_at(nullptr, message);
+    reader().fail(key, message);
+  }
+  const mm::ParamSource& part(const std::string& key) const override {
+    for (const auto& p : parts_)
+      if (p.first == key) return *p.second;
+    throw InputError(reader().where(key) + ": internal: part '" + key + "' not prepared");
+  }
+  /// The nested table `key` ([material.eos]) as a source, its model read from its `model` key.
+  TableSource& add_part(const std::string& key, const std::vector<std::string>& models, std::string& model) {
+    toml::table* sub = reader().table(key);
+    if (!sub) reader().fail(key, "is required: a table [material." + key + "] with model = " + list(models));
+    auto src = std::make_unique<TableSource>(*sub, file_, context_ + " " + key);
+    TableReader head(*sub, file_, context_ + " " + key, all_keys_of_part(key));
+    model = head.choice("model", models);
+    parts_.emplace_back(key, std::move(src));
+    return *parts_.back().second;
+  }
+  const TableReader& reader() const { return *reader_; }
+
+ private:
+  static std::string list(const std::vector<std::string>& v) {
+    std::string s;
+    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? " | " : "") + v[i];
+    return s;
+  }
+  static std::vector<std::string> all_keys_of_part(const std::string& key);
+  toml::table& table_;
+  std::string file_, context_;
+  std::unique_ptr<TableReader> reader_;
+  std::vector<std::pair<std::string, std::unique_ptr<TableSource>>> parts_;
 };
 
-std::vector<std::string> keys_of(const std::vector<ParamInfo>& p) {
-  std::vector<std::string> k{"name", "model"};
-  for (const auto& i : p) k.push_back(i.key);
+template <class Model>
+std::vector<std::string> keys_of() {
+  std::vector<std::string> k{"model"};
+  for (const auto& p : Model::params) k.emplace_back(p.key);
   return k;
 }
 
-struct Lame {
-  Real lambda, mu;
-};
+template <class List>
+std::vector<std::string> names_of(List list) {
+  std::vector<std::string> n;
+  mm::for_each_type(list, [&](auto t) { n.emplace_back(decltype(t)::type::name); });
+  return n;
+}
 
-/// Isotropic constants from exactly one of the pairs (E, nu), (K, G), (lambda, G).
-Lame read_lame(const TableReader& r) {
-  const bool e = r.has("youngs_modulus"), nu = r.has("poisson_ratio"), k = r.has("bulk_modulus"),
-             g = r.has("shear_modulus"), l = r.has("lame_lambda");
-  const int pairs = (e || nu) + (k) + (l);
-  const char* how =
-      "give youngs_modulus and poisson_ratio, or bulk_modulus and shear_modulus, or lame_lambda and shear_modulus";
-  if (pairs != 1 || ((e || nu) && g) || (!(e || nu) && !g))
-    r.fail_at(nullptr, std::string("elastic constants: ") + how);
-  if (e || nu) {
-    if (!(e && nu)) r.fail_at(nullptr, std::string("elastic constants: ") + how);
-    const Real E = r.real("youngs_modulus", "Pa"), v = r.real("poisson_ratio", "-");
-    r.positive("youngs_modulus", E);
-    if (!(v > -1 && v < 0.5)) r.fail("poisson_ratio", "must lie in (-1, 0.5)");
-    return {E * v / ((1 + v) * (1 - 2 * v)), E / (2 * (1 + v))};
+template <class List>
+std::vector<std::string> union_of_keys(List list) {
+  std::vector<std::string> all;
+  mm::for_each_type(list, [&](auto t) {
+    for (const auto& k : keys_of<typename decltype(t)::type>())
+      if (std::find(all.begin(), all.end(), k) == all.end()) all.push_back(k);
+  });
+  return all;
+}
+
+std::vector<std::string> TableSource::all_keys_of_part(const std::string& key) {
+  return key == "eos" ? union_of_keys(mm::EquationsOfState{}) : union_of_keys(mm::StrengthModels{});
+}
+
+std::string number(Real v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", static_cast<double>(v));
+  return b;
+}
+
+template <class Model>
+ModelInfo info_of(const std::string& kind) {
+  ModelInfo m;
+  m.name = Model::name;
+  m.summary = Model::summary;
+  m.kind = kind;
+  m.dimensions = mm::is_one_dimensional<Model> ? "1" : "1, 2, 3";
+  for (const auto& p : Model::params) {
+    std::string def(p.shown_default);
+    if (def.empty() && !p.required() && std::isfinite(p.fallback)) def = number(p.fallback);
+    m.params.push_back({std::string(p.key), std::string(p.unit), std::string(p.meaning), def});
   }
-  const Real mu = r.real("shear_modulus", "Pa");
-  r.positive("shear_modulus", mu);
-  if (k) {
-    const Real K = r.real("bulk_modulus", "Pa");
-    r.positive("bulk_modulus", K);
-    return {K - 2 * mu / 3, mu};
-  }
-  const Real lambda = r.real("lame_lambda", "Pa");
-  if (!(lambda + 2 * mu / 3 > 0)) r.fail("lame_lambda", "gives a bulk modulus <= 0");
-  return {lambda, mu};
+  for (const auto& f : mm::state_fields<Model>())
+    if (f.output) m.state.emplace_back(f.name);
+  return m;
 }
 }  // namespace
 
 const std::vector<ModelInfo>& material_catalog() {
-  static const std::vector<ModelInfo> catalog = {
-      {"linear_elastic", "small-strain isotropic elasticity, Jaumann stress rate (objective)", "1, 2, 3",
-       elastic_params},
-      {"neo_hookean", "compressible neo-Hookean: tau = mu (F F^T - I) + lambda ln(J) I", "1, 2, 3", elastic_params},
-      {"tait_fluid",
-       "weakly compressible Newtonian fluid: p = (K/gamma)[(rho/rho0)^gamma - 1], sigma = -p I + 2 eta dev(D)",
-       "1, 2, 3",
-       {{"density", "kg/m^3", "rest density rho0", ""},
-        {"bulk_modulus", "Pa", "K = rho0 c0^2", ""},
-        {"gamma", "-", "Tait exponent", "7"},
-        {"viscosity", "Pa s", "dynamic viscosity eta", "0"}}},
-      {"linear_in_f", "1D benchmark: P = E (F - 1)", "1", bar_params},
-      {"hencky_1d", "1D benchmark: Kirchhoff stress tau = E ln F", "1", bar_params},
-  };
+  static const std::vector<ModelInfo> catalog = [] {
+    std::vector<ModelInfo> c;
+    mm::for_each_type(mm::WholeModels{}, [&](auto t) { c.push_back(info_of<typename decltype(t)::type>("")); });
+    ModelInfo solid;
+    solid.name = "solid";
+    solid.summary = "sigma = s - p I: an equation of state [material.eos] and a strength model [material.strength]";
+    solid.dimensions = "1, 2, 3";
+    solid.params.push_back({"density", "kg/m^3", "reference density rho0", ""});
+    solid.params.push_back({"eos", "table", "model = " + names_of(mm::EquationsOfState{}).front() + " ...", ""});
+    solid.params.push_back({"strength", "table", "model = " + names_of(mm::StrengthModels{}).front() + " ...", ""});
+    c.push_back(solid);
+    mm::for_each_type(mm::EquationsOfState{}, [&](auto t) { c.push_back(info_of<typename decltype(t)::type>("eos")); });
+    mm::for_each_type(mm::StrengthModels{},
+                      [&](auto t) { c.push_back(info_of<typename decltype(t)::type>("strength")); });
+    return c;
+  }();
   return catalog;
 }
 
 materials::Material parse_material(toml::table& t, const std::string& file, int dim) {
-  std::vector<std::string> names;
-  for (const auto& m : material_catalog()) names.push_back(m.name);
-  TableReader pre(t, file, "[[material]]",
-                  {"name", "model", "density", "youngs_modulus", "poisson_ratio", "bulk_modulus", "shear_modulus",
-                   "lame_lambda", "gamma", "viscosity"});
+  std::vector<std::string> models = names_of(mm::WholeModels{});
+  models.push_back("solid");
+  // Every key any model takes, so that the name and model can be read before the model is known.
+  std::vector<std::string> any = union_of_keys(mm::WholeModels{});
+  for (const char* k : {"name", "density", "eos", "strength"})
+    if (std::find(any.begin(), any.end(), k) == any.end()) any.emplace_back(k);
+  TableReader pre(t, file, "[[material]]", any);
   materials::Material m;
   m.name = pre.string("name");
   const std::string context = "[[material]] '" + m.name + "'";
-  TableReader head(t, file, context,
-                   {"name", "model", "density", "youngs_modulus", "poisson_ratio", "bulk_modulus", "shear_modulus",
-                    "lame_lambda", "gamma", "viscosity"});
-  const std::string model = head.choice("model", names);
-  const ModelInfo& info = *std::find_if(material_catalog().begin(), material_catalog().end(),
-                                        [&](const ModelInfo& i) { return i.name == model; });
-  TableReader r(t, file, context + " (model " + model + ")", keys_of(info.params));
-  const Real rho = r.real("density", "kg/m^3");
-  r.positive("density", rho);
-  if (model == "linear_elastic" || model == "neo_hookean") {
-    const Lame l = read_lame(r);
-    if (model == "linear_elastic")
-      m.params = materials::LinearElastic::Params{rho, l.lambda, l.mu};
-    else
-      m.params = materials::NeoHookean::Params{rho, l.lambda, l.mu};
-  } else if (model == "tait_fluid") {
-    materials::TaitFluid::Params p;
-    p.density = rho;
-    p.bulk_modulus = r.real("bulk_modulus", "Pa");
-    r.positive("bulk_modulus", p.bulk_modulus);
-    p.gamma = r.real("gamma", "-", 7.0);
-    if (!(p.gamma >= 1)) r.fail("gamma", "must be >= 1");
-    if (p.gamma == 1) p.gamma = 1 + 1e-9;  // the energy formula's limit
-    p.viscosity = r.real("viscosity", "Pa s", 0.0);
-    r.non_negative("viscosity", p.viscosity);
-    m.params = p;
+  TableReader head(t, file, context, any);
+  const std::string model = head.choice("model", models);
+  TableSource src(t, file, context + " (model " + model + ")");
+  bool found = false;
+  if (model == "solid") {
+    src.expect({"name", "model", "density", "eos", "strength"});
+    std::string eos, strength;
+    TableSource& eos_src = src.add_part("eos", names_of(mm::EquationsOfState{}), eos);
+    TableSource& strength_src = src.add_part("strength", names_of(mm::StrengthModels{}), strength);
+    mm::for_each_type(mm::Solids{}, [&](auto ty) {
+      using S = typename decltype(ty)::type;
+      if (found || eos != S::Eos::name || strength != S::Strength::name) return;
+      found = true;
+      eos_src.expect(keys_of<typename S::Eos>());
+      strength_src.expect(keys_of<typename S::Strength>());
+      m.params = mm::read_params<S>(src);
+    });
   } else {
-    if (dim != 1) r.fail("model", "is one-dimensional: use it with simulation.dimension = 1");
-    const Real E = r.real("youngs_modulus", "Pa");
-    r.positive("youngs_modulus", E);
-    if (model == "linear_in_f")
-      m.params = materials::LinearInF::Params{rho, E};
-    else
-      m.params = materials::Hencky1D::Params{rho, E};
+    mm::for_each_type(mm::WholeModels{}, [&](auto ty) {
+      using M = typename decltype(ty)::type;
+      if (found || model != M::name) return;
+      found = true;
+      auto keys = keys_of<M>();
+      keys.emplace_back("name");
+      src.expect(keys);
+      if (mm::is_one_dimensional<M> && dim != 1)
+        src.fail("model", "is one-dimensional: use it with simulation.dimension = 1");
+      m.params = mm::read_params<M>(src);
+    });
   }
+  if (!found) head.fail("model", "internal: no registered model for this choice");
   return m;
+}
+
+std::vector<materials::StateField> state_fields_of(const std::vector<materials::Material>& materials) {
+  std::vector<materials::StateField> out;
+  for (const auto& m : materials)
+    std::visit(
+        [&](const auto& p) {
+          using M = typename mm::ModelOf<std::decay_t<decltype(p)>>::type;
+          for (const auto& f : mm::state_fields<M>())
+            if (std::none_of(out.begin(), out.end(), [&](const auto& o) { return o.name == f.name; }))
+              out.push_back(f);
+        },
+        m.params);
+  return out;
+}
+
+std::vector<std::string> state_output_names() {
+  std::vector<std::string> names;
+  mm::for_each_type(mm::Models{}, [&](auto t) {
+    for (const auto& f : mm::state_fields<typename decltype(t)::type>())
+      if (f.output && std::find(names.begin(), names.end(), f.name) == names.end()) names.emplace_back(f.name);
+  });
+  return names;
 }
 
 }  // namespace materia::scene
