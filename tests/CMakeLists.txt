@@ -3,6 +3,8 @@ file(GLOB MATERIA_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/uni
 add_executable(materia_tests ${MATERIA_TEST_SOURCES})
 target_link_libraries(materia_tests PRIVATE materia_lib GTest::gtest_main)
 target_compile_options(materia_tests PRIVATE ${MATERIA_WARNINGS})
+# The material reference files (tests/reference/materials/*.toml) read by material_reference_test.
+target_compile_definitions(materia_tests PRIVATE MATERIA_REFERENCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/reference")
 include(GoogleTest)
 gtest_discover_tests(materia_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT ${MATERIA_TEST_ENV})
 

@@ -43,7 +43,7 @@ inline constexpr Range positive{0, no_bound, false, true};
 inline constexpr Range non_negative{0, no_bound, true, true};
 inline constexpr Range any_value{};
 
-/// A key's range as the error message gives it: "> 0", ">= 1", "in (-1, 0.5)".
+/// A key's range as the error message gives it: "positive", ">= 1", "in (-1, 0.5)".
 inline std::string describe(const Range& r) {
   auto num = [](Real v) {
     char b[32];
@@ -51,6 +51,7 @@ inline std::string describe(const Range& r) {
     return std::string(b);
   };
   const bool lo = std::isfinite(r.lower), hi = std::isfinite(r.upper);
+  if (lo && !hi && r.lower == 0) return r.lower_closed ? "zero or positive" : "positive";
   if (lo && hi)
     return "in " + std::string(r.lower_closed ? "[" : "(") + num(r.lower) + ", " + num(r.upper) +
            (r.upper_closed ? "]" : ")");

@@ -404,7 +404,10 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   const toml::node* f = o.get("fields");
   if (!f || (f->is_string() && f->value_or(std::string{}) == "all")) {
     if (!f) o.raw().insert("fields", "all");
-    s.output.fields.insert(all.begin(), all.end());
+    const auto& plain = particle_field_names();
+    s.output.fields.insert(plain.begin(), plain.end());
+    for (const auto& h : held)
+      if (h.output) s.output.fields.insert(std::string(h.name));
   } else if (const toml::array* fa = f->as_array()) {
     for (const auto& e : *fa) {
       const auto nm = e.value<std::string>();
