@@ -20,8 +20,8 @@ struct LinearElastic {
     Real mu = 0;       ///< Pa, shear modulus
   };
   static constexpr const char* summary = "small-strain isotropic elasticity, Jaumann stress rate (objective)";
-  static constexpr auto params = join(std::array<Param<Params>, 1>{{{"density", "kg/m^3", "reference density rho0", required,
-                                                                     positive, &Params::density}}},
+  static constexpr auto params = join(std::array<Param<Params>, 1>{{{"density", "kg/m^3", "reference density rho0",
+                                                                     required, positive, &Params::density}}},
                                       elastic_constant_keys<Params>());
   static Params read(const ParamSource& src) {
     Params p = read_declared<Params>(src, params);

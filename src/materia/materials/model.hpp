@@ -29,7 +29,9 @@ struct state_of {
   using type = NoState;
 };
 template <class Model>
-  requires requires { typename Model::State; }
+requires requires {
+  typename Model::State;
+}
 struct state_of<Model> {
   using type = typename Model::State;
 };

@@ -19,7 +19,7 @@ class ParamSource {
  public:
   virtual ~ParamSource() = default;
   virtual bool has(const std::string& key) const = 0;
-  virtual Real real(const std::string& key, const char* unit) const = 0;           ///< required
+  virtual Real real(const std::string& key, const char* unit) const = 0;                 ///< required
   virtual Real real(const std::string& key, const char* unit, Real fallback) const = 0;  ///< defaulted
   /// One of `choices`; `fallback` when absent (required if fallback is empty).
   virtual std::string choice(const std::string& key, const std::vector<std::string>& choices,

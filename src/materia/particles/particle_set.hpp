@@ -123,8 +123,8 @@ struct ParticleSet {
       const auto n = static_cast<std::ptrdiff_t>(order.size());
 #pragma omp parallel for schedule(static)
       for (std::ptrdiff_t j = 0; j < n; ++j)
-        std::memcpy(out + static_cast<std::size_t>(j) * bytes_each, src + order[static_cast<std::size_t>(j)] * bytes_each,
-                    bytes_each);
+        std::memcpy(out + static_cast<std::size_t>(j) * bytes_each,
+                    src + order[static_cast<std::size_t>(j)] * bytes_each, bytes_each);
       constexpr std::size_t piece = std::size_t(1) << 16;
       const auto pieces = static_cast<std::ptrdiff_t>((bytes + piece - 1) / piece);
       auto* in = static_cast<std::byte*>(data);

@@ -188,8 +188,7 @@ std::vector<materials::StateField> state_fields_of(const std::vector<materials::
         [&](const auto& p) {
           using M = typename mm::ModelOf<std::decay_t<decltype(p)>>::type;
           for (const auto& f : mm::state_fields<M>())
-            if (std::none_of(out.begin(), out.end(), [&](const auto& o) { return o.name == f.name; }))
-              out.push_back(f);
+            if (std::none_of(out.begin(), out.end(), [&](const auto& o) { return o.name == f.name; })) out.push_back(f);
         },
         m.params);
   return out;

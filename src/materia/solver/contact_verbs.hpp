@@ -3,7 +3,7 @@
 #pragma once
 #include "materia/boundary/penalty.hpp"
 #include "materia/contact/multi_field.hpp"
-#include "materia/materials/update_stress.hpp"
+#include "materia/materials/wave_speed.hpp"
 #include "materia/solver/checks.hpp"
 #include "materia/solver/simulation.hpp"
 

@@ -41,8 +41,8 @@ struct J2 {
   };
   static Params read(const ParamSource& src) {
     Params p = read_declared<Params>(src, params);
-    p.rate = src.choice("rate", {"jaumann", "green_naghdi"}, "jaumann") == "jaumann" ? Rate::jaumann
-                                                                                     : Rate::green_naghdi;
+    p.rate =
+        src.choice("rate", {"jaumann", "green_naghdi"}, "jaumann") == "jaumann" ? Rate::jaumann : Rate::green_naghdi;
     return p;
   }
 
