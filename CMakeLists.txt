@@ -20,8 +20,8 @@ if(MATERIA_NATIVE)
 endif()
 # No code reads errno after a math call or the floating-point exception flags, so neither needs to
 # be kept: this lets the compiler vectorise std::floor (binning, the weights) and inline sqrt. The
-# results are the same bit for bit (IEEE arithmetic, NaN and infinity unchanged); bspline2-mls runs
-# 4 % faster (docs/performance.md, 2026-12-18 evening).
+# results are the same bit for bit (IEEE arithmetic, NaN and infinity unchanged); the gain is in
+# docs/performance.md#math-flags.
 set(MATERIA_MATH_FLAGS -fno-math-errno -fno-trapping-math)
 add_compile_options(${MATERIA_MATH_FLAGS})
 

@@ -4,10 +4,8 @@ JOBS    ?= $(shell nproc)
 MATERIA := $(BUILD)/materia
 PREFIX  ?= /usr/local
 DEMO    ?= examples/04_dam_break/scene.toml
-# The compiler: empty = CMake's default (g++ on Debian, the one the verification results were
-# measured with). `make CXX_COMPILER=clang++ BUILD=build/clang ...` (after `apt-get install clang
-# libomp-dev`) runs one thread 12-20 % faster on the benchmark decks (docs/performance.md,
-# 2026-12-18), and rounds differently.
+# The compiler: empty = CMake's default (g++ on Debian, that of the verification results).
+# clang++ (`make CXX_COMPILER=clang++ BUILD=build/clang`) against g++: docs/performance.md#compilers.
 CXX_COMPILER ?=
 
 .PHONY: deps configure build app demo test verify install format clean

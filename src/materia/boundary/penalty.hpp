@@ -11,16 +11,15 @@
 // like a body force: the grid update applies them with gravity (symplectic Euler), and their work
 // is booked by the same midpoint rule as gravity's, sum_i dt f_i . (v_i + v_i') / 2, which balances
 // the kinetic energy of the update exactly. A body resting on the springs has zero velocities on the
-// grid, so it books no work (the half kicks on the particles that this replaced left it a velocity
-// of g dt / 2 and a drift of M g^2 dt / 2 per second in the energy).
+// grid, so it books no work.
 //
 // The friction. Each node's share of the springs' impulse over the step, J_i = dt sum_p N_i(x_p) f_p,
 // bounds the change of its tangential velocity against the obstacle at rest: with n_i = J_i / |J_i|,
 // v_t = v - (v . n_i) n_i loses min(|v_t|, mu |J_i| / m_i) (all of it for "stick"). This is the
 // Coulomb law of multi-field contact (Bardenhagen et al. 2001) with the springs' impulse in place of
 // the normal correction; as there, the friction work booked is the impulse against the slip that
-// remains, -J_t . v'. Acting where the grid update acts, it holds a body the friction can hold (a
-// kick on the particles in contact alone let the next update slide them again: a steady creep).
+// remains, -J_t . v'. Acting where the grid update acts, it holds a body the friction can hold.
+// The designs this replaced (kicks on the particles) and why: docs/design/boundaries.md#penalty-obstacles.
 #pragma once
 #include <algorithm>
 #include <cmath>

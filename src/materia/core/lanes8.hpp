@@ -49,7 +49,7 @@ inline void transpose8(Lanes8 (&r)[8]) {
 /// out[e][l] = m[l].c[e]: entry e (row-major) of the matrices m[0..7].
 // Entry 8 is written lane by lane. Depending on where g++ 12 inlines this, it may take out[8] as
 // read before the loop has written all its lanes (a false -Wmaybe-uninitialized). An initializer
-// list instead made the USF/MUSL check pass 1.5 ns per particle slower.
+// list instead is slower (docs/performance.md#lane-transposes).
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"

@@ -1,14 +1,9 @@
 // An allocator for the large per-particle arrays: each one starts at the beginning of a 4 KiB page,
 // so the arrays a kernel streams together (x_i, v_i, C_i, F_i, sigma_i, ...) always lie at the same
-// place relative to each other within a page, whatever malloc would have done. With plain malloc
-// the speed of P2G depended on where it had put them: an array it maps from the kernel starts 16 B
-// into a page, one from its heap starts wherever the previous allocations ended. The same deck ran
-// its P2G in 50 or 61 ns per particle-step, and the mid-sized decks of sweep3d (whose arrays came
-// from the heap freed by the smaller ones) in 61-67 ns against 51-55 (docs/performance.md).
-// Giving the arrays different offsets within the page was slower still (59 ns). Arrays of 4 MiB
-// and more start on a 2 MiB boundary and ask for transparent huge pages (madvise: the mode of
-// this machine, where nothing got huge pages before), which took G2P from 48-49 to 45-48 ns on
-// the calibration deck. Placement changes speed only, never results.
+// place relative to each other within a page, whatever malloc would have done (with plain malloc
+// the speed of P2G depended on where it had put them). Arrays of 4 MiB and more start on a 2 MiB
+// boundary and ask for transparent huge pages (madvise). Measurements:
+// docs/performance.md#page-allocator. Placement changes speed only, never results.
 #pragma once
 #include <cstddef>
 #include <new>

@@ -3,11 +3,9 @@
 // The transfer kernels visit particles in bin order (blocks.order), which is the array order right
 // after a reorder and drifts from it between reorders, and P2G streams five large per-particle
 // arrays at once (x, v, C, F, sigma; F, C and sigma are 72 B each in 3D). Asking for the records of
-// the particle a few places ahead hides the misses behind the work on the current one: on the
-// bspline2 MLS calibration deck P2G went from 50 to 38 ns per particle-step and bench-ratio from
-// 1.34 to 1.49 (docs/performance.md, 2026-12-18). G2P asks for F and sigma of each particle once
-// its sums are done, for the stress update at the end of its chunk; that helped only while the
-// machine was in a slow phase (64 to 57 ns for the linear deck's G2P), and costs nothing otherwise.
+// the particle a few places ahead hides the misses behind the work on the current one; G2P asks
+// for F and sigma of each particle once its sums are done, for the stress update at the end of its
+// chunk. The distances are measured per kernel: docs/performance.md#prefetch-distances.
 // A prefetch is a hint: it never changes a result.
 #pragma once
 #include <cstddef>

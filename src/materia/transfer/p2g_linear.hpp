@@ -141,8 +141,8 @@ void p2g(const particles::ParticleSet<3>& p, grid::ParticleBlocks<3>& blocks, gr
     const std::uint32_t* order = blocks.order.data();
     for (std::size_t j0 = bin.begin; j0 < bin.end; j0 += chunk) {
       const int n = static_cast<int>(std::min<std::size_t>(bin.end - j0, chunk));
-      // F and sigma prefetched 32 particles ahead (32 ahead gave 13.1-13.5 ns on the linear deck,
-      // 8 ahead 14.4-14.7, 16 ahead 13.6-13.9, none 18.6).
+      // F and sigma prefetched prefetch_ahead particles ahead, the fastest distance on the linear
+      // deck (docs/performance.md#prefetch-distances).
       for_each_eight<momentum, force, body, false, prefetch_ahead>(
           p, order + j0, n, bin.end - j0, [&](const EightRecords& r, int k) {
             setup_eight<momentum, force, body>(r, g.geometry.origin, inv_h, corner, terms, k);

@@ -37,9 +37,8 @@ using S = shape::BSpline2;
 
 /// Particles per chunk: the set-up of a whole chunk is stored before its scatter reads it.
 inline constexpr int chunk = 64;
-/// How many particles ahead (in bin order) the set-up prefetches F, sigma and C. On the mls deck
-/// (2026-12-23, in turn) P2G took 29.2-29.6 ns at 16 ahead, 30.0-30.2 at 32 and 30.4-30.7 at 64 in
-/// double; 22.3 against 22.2 ns at 32 in single.
+/// How many particles ahead (in bin order) the set-up prefetches F, sigma and C: the fastest
+/// distance on the mls deck in double (docs/performance.md#prefetch-distances).
 inline constexpr int prefetch_ahead = 16;
 
 /// What the set-up stores per particle of a chunk.
