@@ -25,6 +25,10 @@ endforeach()
 add_test(NAME vtk_output COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/vtk_output_test.py $<TARGET_FILE:materia>)
 set_tests_properties(vtk_output PROPERTIES LABELS integration TIMEOUT 300 ENVIRONMENT ${MATERIA_TEST_ENV})
 
+# The fast kernels against the plain reference path, every example and verification scene.
+add_test(NAME reference_path COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/reference_path_test.py $<TARGET_FILE:materia>)
+set_tests_properties(reference_path PROPERTIES LABELS integration TIMEOUT 600 ENVIRONMENT ${MATERIA_TEST_ENV})
+
 # `materia bench --json` output.
 add_test(NAME bench_json COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/bench_test.py $<TARGET_FILE:materia>)
 set_tests_properties(bench_json PROPERTIES LABELS integration TIMEOUT 300 ENVIRONMENT ${MATERIA_TEST_ENV})

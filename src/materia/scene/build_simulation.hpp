@@ -295,9 +295,11 @@ std::unique_ptr<solver::Simulation<D>> build_simulation(const Scene& s) {
   set.damping = s.settings.damping;
   set.end_time = s.settings.end_time;
   set.time_step = s.settings.time_step;
+  set.kernels = s.settings.kernels;
   sim->particles.keep_domain = s.shape == ShapeKind::gimp || s.shape == ShapeKind::cpgimp || s.shape == ShapeKind::cpdi;
   // USL hands L from G2P to the fused stress update in a per-chunk buffer (transfer/g2p.hpp).
-  sim->particles.keep_velocity_gradient = s.settings.scheme != transfer::Scheme::usl;
+  sim->particles.keep_velocity_gradient =
+      s.settings.scheme != transfer::Scheme::usl || s.settings.kernels == solver::Kernels::reference;
   seed_particles(s, *sim);
   // The models' history, a zero column per state field (materials/model.hpp).
   for (const auto& f : state_fields_of(s.materials)) sim->particles.add_column(f.name, f.components);

@@ -82,7 +82,7 @@ const std::vector<std::string> face_names = {"x_min", "x_max", "y_min", "y_max",
 void read_simulation(toml::table& t, const std::string& file, Scene& s) {
   TableReader r(t, file, "[simulation]",
                 {"dimension", "end_time", "time_step", "shape", "transfer", "flip_ratio", "scheme", "gravity",
-                 "gravity_ramp", "damping", "precision"});
+                 "gravity_ramp", "damping", "precision", "kernels"});
   const long dim = r.integer("dimension", 2);
   if (dim < 1 || dim > 3) r.fail("dimension", "must be 1, 2 or 3");
   s.dimension = static_cast<int>(dim);
@@ -118,6 +118,8 @@ void read_simulation(toml::table& t, const std::string& file, Scene& s) {
   if (!(set.flip_ratio >= 0 && set.flip_ratio <= 1)) r.fail("flip_ratio", "must lie in [0, 1]");
   set.scheme = pick<transfer::Scheme>(r.choice("scheme", scheme_names, "usl"), scheme_names,
                                       {transfer::Scheme::usf, transfer::Scheme::usl, transfer::Scheme::musl});
+  const std::vector<std::string> kernel_names = {"fast", "reference"};
+  set.kernels = r.choice("kernels", kernel_names, "fast") == "fast" ? solver::Kernels::fast : solver::Kernels::reference;
   if (set.transfer == transfer::Transfer::mls && s.shape != ShapeKind::bspline2 && s.shape != ShapeKind::bspline3)
     r.fail("transfer",
            "= \"mls\" needs shape = \"bspline2\" or \"bspline3\" (MLS-MPM uses the constant B-spline "

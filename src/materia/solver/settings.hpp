@@ -16,6 +16,11 @@ struct TimeStepControl {
   Real min_dt = 0;   ///< s, floor below which the run stops; 0 = 1e-6 of the first step
 };
 
+/// Which kernels run P2G, the grid update, G2P and the stress update: the fast CPU passes, or the
+/// plain reference loops (transfer/reference/, the scalar stress update), which the fast ones are
+/// checked against (tests/integration/reference_path_test.py).
+enum class Kernels { fast, reference };
+
 /// Solver settings of a run.
 template <int D>
 struct Settings {
@@ -27,6 +32,7 @@ struct Settings {
   Real damping = 0;        ///< 1/s, grid velocity damping a -= damping v
   Real end_time = 0;       ///< s
   TimeStepControl time_step;
+  Kernels kernels = Kernels::fast;
 
   /// Gravity at time t (m/s^2), ramped linearly over gravity_ramp.
   Vec<D> gravity_at(Real t) const {

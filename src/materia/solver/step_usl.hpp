@@ -10,7 +10,7 @@ namespace materia::solver {
 /// Grid velocities and their update; fused into one pass where nothing acts between the two.
 template <int D, class S>
 void grid_solve(Simulation<D>& sim, const StepContext<D>& c, const Couplings<D, S>& couple) {
-  if (couple.splits_grid_solve()) {
+  if (couple.splits_grid_solve() || reference_kernels(sim)) {
     grid_velocities_from_momentum(sim, c);
     couple.on_grid_velocity(sim);
     grid_update_from_forces(sim, c);

@@ -44,6 +44,18 @@ struct StressAndCheck {
 template <int D, class S>
 std::size_t g2p_stress_and_check(Simulation<D>& sim, const StepContext<D>& c) {
   std::size_t first_problem = no_problem;
+  if (reference_kernels(sim)) {  // the three passes one after the other, plainly
+    g2p_velocity<D, S>(sim, c, transfer::Advect::position);
+    update_stress(sim, c);
+    timed(sim, Kernel::check, [&] {
+      for (const auto& f : sim.fields)
+        if (!f.is_rigid())
+          for (std::size_t i : f.blocks.order)
+            if (!particle_is_valid(sim.particles, i, f.grid.geometry, f.grid.geometry.upper()))
+              first_problem = std::min(first_problem, i);
+    });
+    return first_problem;
+  }
   timed(sim, Kernel::g2p, [&] {
     each_deformable(sim, [&](auto& f) {
       std::vector<std::size_t> first(f.blocks.bins.size(), no_problem);

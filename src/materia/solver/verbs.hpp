@@ -4,9 +4,12 @@
 #include <algorithm>
 
 #include "materia/materials/update_stress.hpp"
+#include "materia/materials/update_stress_reference.hpp"
 #include "materia/solver/checks.hpp"
 #include "materia/solver/grid_update.hpp"
 #include "materia/solver/step_context.hpp"
+#include "materia/transfer/reference/g2p.hpp"
+#include "materia/transfer/reference/p2g.hpp"
 
 namespace materia::solver {
 
@@ -20,6 +23,21 @@ void bin_and_activate(Simulation<D>& sim, const StepContext<D>& c) {
         [&] { each_field(sim, [&](auto& f) { grid::activate_blocks(f.blocks, f.grid, c.mirrored); }); });
 }
 
+/// Whether this run takes the plain reference kernels (solver/settings.hpp).
+template <int D>
+bool reference_kernels(const Simulation<D>& sim) {
+  return sim.settings.kernels == Kernels::reference;
+}
+
+/// P2G of `what` of every particle into field f, by the run's kernels.
+template <int D, class S>
+void p2g_into(Simulation<D>& sim, const StepContext<D>& c, grid::VelocityField<D>& f, transfer::Deposit what) {
+  if (reference_kernels(sim))
+    transfer::reference::p2g<D, S>(sim.particles, f.blocks, f.grid, sim.settings.transfer, what, c.body_forces);
+  else
+    transfer::p2g<D, S>(sim.particles, f.blocks, f.grid, sim.settings.transfer, what, c.body_forces);
+}
+
 /// P2G of `what` into every field (a rigid field takes momentum only, and no force pass).
 template <int D, class S>
 void deposit(Simulation<D>& sim, const StepContext<D>& c, transfer::Deposit what) {
@@ -27,8 +45,7 @@ void deposit(Simulation<D>& sim, const StepContext<D>& c, transfer::Deposit what
   timed(sim, Kernel::p2g, [&] {
     each_field(sim, [&](auto& f) {
       if (f.is_rigid() && what == Deposit::force) return;
-      transfer::p2g<D, S>(sim.particles, f.blocks, f.grid, sim.settings.transfer,
-                          f.is_rigid() ? Deposit::momentum : what, c.body_forces);
+      p2g_into<D, S>(sim, c, f, f.is_rigid() ? Deposit::momentum : what);
     });
   });
 }
@@ -87,8 +104,12 @@ void book_grid_work(Simulation<D>& sim, const StepContext<D>& c) {
 template <int D, class S>
 void g2p_velocity(Simulation<D>& sim, const StepContext<D>& c, transfer::Advect a) {
   timed(sim, Kernel::g2p, [&] {
-    each_deformable(sim,
-                    [&](auto& f) { transfer::g2p_velocity<D, S>(f.grid, f.blocks, sim.particles, c.update, c.dt, a); });
+    each_deformable(sim, [&](auto& f) {
+      if (reference_kernels(sim))
+        transfer::reference::g2p_velocity<D, S>(f.grid, f.blocks, sim.particles, c.update, c.dt, a);
+      else
+        transfer::g2p_velocity<D, S>(f.grid, f.blocks, sim.particles, c.update, c.dt, a);
+    });
   });
 }
 
@@ -97,7 +118,11 @@ template <int D, class S>
 void g2p_velocity_gradient(Simulation<D>& sim, const StepContext<D>& c, transfer::Advect a) {
   timed(sim, Kernel::g2p, [&] {
     each_deformable(sim, [&](auto& f) {
-      transfer::g2p_velocity_gradient<D, S>(f.grid, f.blocks, sim.particles, sim.settings.transfer, c.dt, a);
+      if (reference_kernels(sim))
+        transfer::reference::g2p_velocity_gradient<D, S>(f.grid, f.blocks, sim.particles, sim.settings.transfer, c.dt,
+                                                         a);
+      else
+        transfer::g2p_velocity_gradient<D, S>(f.grid, f.blocks, sim.particles, sim.settings.transfer, c.dt, a);
     });
   });
 }
@@ -105,7 +130,12 @@ void g2p_velocity_gradient(Simulation<D>& sim, const StepContext<D>& c, transfer
 /// F = (I + dt L) F and the stress of every particle with its material's model.
 template <int D>
 void update_stress(Simulation<D>& sim, const StepContext<D>& c) {
-  timed(sim, Kernel::stress, [&] { materials::update_stress(sim.materials, sim.groups, sim.particles, c.dt); });
+  timed(sim, Kernel::stress, [&] {
+    if (reference_kernels(sim))
+      materials::update_stress_reference(sim.materials, sim.groups, sim.particles, c.dt);
+    else
+      materials::update_stress(sim.materials, sim.groups, sim.particles, c.dt);
+  });
 }
 
 /// MUSL's remap: the updated particle momentum back to the grid, whose velocities (walls at t + dt)
@@ -119,10 +149,7 @@ void remap_momentum(Simulation<D>& sim, const StepContext<D>& c) {
     });
   });
   timed(sim, Kernel::p2g, [&] {  // the fold needs the ghost mass again
-    each_deformable(sim, [&](auto& f) {
-      transfer::p2g<D, S>(sim.particles, f.blocks, f.grid, sim.settings.transfer, transfer::Deposit::momentum,
-                          c.body_forces);
-    });
+    each_deformable(sim, [&](auto& f) { p2g_into<D, S>(sim, c, f, transfer::Deposit::momentum); });
   });
   timed(sim, Kernel::grid, [&] {
     each_deformable(sim, [&](auto& f) {
