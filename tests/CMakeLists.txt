@@ -29,6 +29,10 @@ set_tests_properties(vtk_output PROPERTIES LABELS integration TIMEOUT 300 ENVIRO
 add_test(NAME reference_path COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/reference_path_test.py $<TARGET_FILE:materia>)
 set_tests_properties(reference_path PROPERTIES LABELS integration TIMEOUT 600 ENVIRONMENT ${MATERIA_TEST_ENV})
 
+# The module layering of ARCHITECTURE.md.
+add_test(NAME layering COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/layering_test.py)
+set_tests_properties(layering PROPERTIES LABELS integration TIMEOUT 60)
+
 # `materia bench --json` output.
 add_test(NAME bench_json COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/bench_test.py $<TARGET_FILE:materia>)
 set_tests_properties(bench_json PROPERTIES LABELS integration TIMEOUT 300 ENVIRONMENT ${MATERIA_TEST_ENV})

@@ -728,6 +728,20 @@ def case_list(tmp):
         check(code == 0, "list %s: exit %d" % (topic, code))
         for w in words:
             check(w in out, "list %s does not mention %r" % (topic, w))
+    # Every name `materia list` prints for a closed choice is one the scene reader takes (both read
+    # the same name table), and every listed material model reads from a scene of its own.
+    scene = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "examples", "02_two_disks",
+                         "scene.toml")
+    for topic, key in (("shapes", "simulation.shape"), ("transfers", "simulation.transfer"),
+                       ("schemes", "simulation.scheme"), ("boundaries", "grid.boundary.x_min")):
+        _, out, _ = run(["list", topic])
+        names = [l.split()[0] for l in out.splitlines()[1:] if l.startswith("  ") and l.split()]
+        check(len(names) >= 3, "list %s: no names found in %r" % (topic, out))
+        for name in names:
+            if name == "velocity":
+                continue  # written as a table, { velocity = [...] }
+            code, _, err = run(["check", scene, "--set", "%s=%s" % (key, name)])
+            check(code == 0, "list %s names %r, which check refuses: %s" % (topic, name, err.strip()[-300:]))
     code, _, err = run(["list", "matrials"])
     check(code == 2, "list of an unknown topic: exit %d, expected 2" % code)
     check("materials" in err, "no suggestion for an unknown topic: %r" % err)

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <random>
 
+#include <tuple>
+
 #include "materia/materials/material.hpp"
 
 namespace {
@@ -23,7 +25,8 @@ struct Result {
   Real dissipated = 0;
 };
 
-/// Run Model::update once from (F, L, stress), reference volume V0.
+/// Run Model::update once from (F, L, stress), reference volume V0; a model with history starts
+/// from its zero State.
 template <class Model, int D>
 Result<D> update(const typename Model::Params& p, const Mat<D>& F, const Mat<D>& L, Real dt,
                  const Mat<D>& stress_in = {}, Real v0 = 1.0, Real energy_in = 0.0) {
@@ -31,9 +34,16 @@ Result<D> update(const typename Model::Params& p, const Mat<D>& F, const Mat<D>&
   r.stress = stress_in;
   r.strain_energy = energy_in;
   mm::PointState<D> s{F, L, v0, r.stress, r.strain_energy, r.dissipated};
-  Model::update(p, dt, s);
+  if constexpr (mm::has_state<Model>) {
+    mm::State<Model> st{};
+    Model::update(p, dt, s, st);
+  } else {
+    Model::update(p, dt, s);
+  }
   return r;
 }
+
+using J2Solid = mm::Solid<mm::eos::Linear, mm::strength::J2>;
 
 mm::LinearElastic::Params linear_elastic() {
   return {7800.0, 1.15e11, 7.7e10};
@@ -49,6 +59,13 @@ mm::LinearInF::Params linear_in_f() {
 }
 mm::Hencky1D::Params hencky() {
   return {2700.0, 7.0e10};
+}
+J2Solid::Params j2_solid(mm::strength::J2::Rate rate = mm::strength::J2::Rate::jaumann) {
+  J2Solid::Params p;
+  p.density = 7800.0;
+  p.eos.bulk_modulus = 1.6e11;
+  p.strength = {8.0e10, 4.0e8, 2.0e9, rate};
+  return p;
 }
 
 template <class Model>
@@ -73,6 +90,10 @@ template <>
 mm::Hencky1D::Params params_of<mm::Hencky1D>() {
   return hencky();
 }
+template <>
+J2Solid::Params params_of<J2Solid>() {
+  return j2_solid();
+}
 
 /// A stress scale of the model, for relative tolerances (Pa).
 template <class Model>
@@ -81,6 +102,8 @@ Real modulus(const typename Model::Params& p) {
     return p.lambda + 2 * p.mu;
   else if constexpr (std::is_same_v<Model, mm::TaitFluid>)
     return p.bulk_modulus;
+  else if constexpr (std::is_same_v<Model, J2Solid>)
+    return p.eos.bulk_modulus + Real(4) / 3 * p.strength.shear_modulus;
   else
     return p.youngs_modulus;
 }
@@ -131,16 +154,33 @@ struct Case {
 template <class C>
 class MaterialAtRest : public ::testing::Test {};
 
-using AllModels =
-    ::testing::Types<Case<mm::LinearElastic, 1>, Case<mm::LinearElastic, 2>, Case<mm::LinearElastic, 3>,
-                     Case<mm::NeoHookean, 1>, Case<mm::NeoHookean, 2>, Case<mm::NeoHookean, 3>, Case<mm::TaitFluid, 1>,
-                     Case<mm::TaitFluid, 2>, Case<mm::TaitFluid, 3>, Case<mm::LinearInF, 1>, Case<mm::Hencky1D, 1>>;
+/// Every registered model (materials/registry.hpp) in every dimension it supports: a model added
+/// to the registry joins these tests, and needs a params_of<> here to compile.
+template <class List>
+struct CasesOf;
+template <class... M>
+struct CasesOf<mm::TypeList<M...>> {
+  using type =
+      decltype(std::tuple_cat(std::declval<std::conditional_t<mm::is_one_dimensional<M>, std::tuple<Case<M, 1>>,
+                                                              std::tuple<Case<M, 1>, Case<M, 2>, Case<M, 3>>>>()...));
+};
+template <class Tuple>
+struct TypesOf;
+template <class... C>
+struct TypesOf<std::tuple<C...>> {
+  using type = ::testing::Types<C...>;
+};
+using AllModels = typename TypesOf<typename CasesOf<mm::Models>::type>::type;
 
 class CaseName {
  public:
   template <class C>
   static std::string GetName(int) {
-    return std::string(C::Model::name) + "_" + std::to_string(C::D) + "D";
+    if constexpr (requires { typename C::Model::Strength; })
+      return std::string(C::Model::name) + "_" + C::Model::Eos::name + "_" + C::Model::Strength::name + "_" +
+             std::to_string(C::D) + "D";
+    else
+      return std::string(C::Model::name) + "_" + std::to_string(C::D) + "D";
   }
 };
 TYPED_TEST_SUITE(MaterialAtRest, AllModels, CaseName);
@@ -419,3 +459,69 @@ TEST(MaterialBar1D, ClosedForms) {
 }
 
 }  // namespace
+
+// ---- J2: objectivity of both rates, and the plastic work ----------------------------------------
+
+/// A J2 solid spun rigidly (L = W) from a prestressed, unrotated state for time T in n steps.
+template <int D>
+Mat<D> spin_j2(mm::strength::J2::Rate rate, const Mat<D>& W, const Mat<3>& pre, Real T, int n) {
+  const auto p = j2_solid(rate);
+  const Real dt = T / n;
+  Mat<D> F = Mat<D>::identity(), stress;
+  Real energy = 0, dissipated = 0;
+  J2Solid::State st{};
+  st.second.s = mm::strength::J2::pack(pre);
+  for (int k = 0; k < n; ++k) {
+    F = (Mat<D>::identity() + dt * W) * F;
+    mm::PointState<D> s{F, W, 1.0, stress, energy, dissipated};
+    J2Solid::update(p, dt, s, st);
+  }
+  EXPECT_EQ(dissipated, 0.0);
+  return stress;
+}
+
+// A rigid rotation rotates the deviator with the body under either rate (Hughes-Winget keeps the
+// Jaumann one to second order; Green-Naghdi's R is the body's rotation itself).
+TEST(MaterialJ2, BothRatesAreObjectiveUnderPureSpin) {
+  using Rate = mm::strength::J2::Rate;
+  const Real omega = 2.0, T = 0.6;
+  const Mat<3> W = spin_tensor<3>(omega), Q = rotation<3>(omega * T);
+  Mat<3> pre;  // a deviator inside the yield surface (q = 3.2e8 < 4e8)
+  pre(0, 0) = 1e8, pre(1, 1) = -1.5e8, pre(2, 2) = 5e7;
+  pre(0, 1) = pre(1, 0) = 8e7;
+  pre(1, 2) = pre(2, 1) = -4e7;
+  const Mat<3> expected = Q * pre * materia::transpose(Q);
+  for (Rate rate : {Rate::jaumann, Rate::green_naghdi}) {
+    // F = (I + dt W)^n is not exactly a rotation (det grows by (1 + (omega dt)^2)^(n/2)): the EOS
+    // sees that J, so compare the deviator.
+    const Mat<3> s = spin_j2<3>(rate, W, pre, T, 4000);
+    Mat<3> dev = s;
+    const Real t = materia::trace(s) / 3;
+    for (int i = 0; i < 3; ++i) dev(i, i) -= t;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        EXPECT_NEAR(dev(i, j), expected(i, j), 2e-3 * max_abs(pre)) << (rate == Rate::jaumann ? "jaumann" : "gn");
+  }
+}
+
+// Plastic flow dissipates: the work into dissipated_energy is V sigma_Y d eps_p, positive, and the
+// stored energy stays that of the elastic deviator on the yield surface.
+TEST(MaterialJ2, PlasticWorkIsBookedAsDissipation) {
+  const auto p = j2_solid();
+  const Real dt = 1e-6, rate = 10.0;  // uniaxial strain 1e-5 per step
+  Mat<3> F = Mat<3>::identity(), L, stress;
+  L(0, 0) = rate;
+  Real energy = 0, dissipated = 0, work = 0;
+  J2Solid::State st{};
+  for (int k = 0; k < 1000; ++k) {
+    F = (Mat<3>::identity() + dt * L) * F;
+    const Mat<3> before = stress;
+    mm::PointState<3> s{F, L, 1.0, stress, energy, dissipated};
+    J2Solid::update(p, dt, s, st);
+    work += materia::det(F) * dt * 0.5 * materia::ddot(before + stress, materia::sym(L));  // stress power
+  }
+  EXPECT_GT(st.second.plastic_strain, 0.0);
+  EXPECT_GT(dissipated, 0.0);
+  // The stress power splits into stored and dissipated energy (to the trapezoid rule's accuracy).
+  EXPECT_NEAR(energy + dissipated, work, 2e-3 * work);
+}

@@ -20,6 +20,12 @@ namespace {
 void row(const char* name, const char* text) {
   std::printf("  %-14s %s\n", name, text);
 }
+/// One row per value of a closed choice, from its name table.
+template <class E, std::size_t N>
+void rows(const std::array<Named<E>, N>& table) {
+  for (const auto& n : table)
+    std::printf("  %-14s %.*s\n", n.name.data(), static_cast<int>(n.summary.size()), n.summary.data());
+}
 }  // namespace
 
 int list(const std::string& topic) {
@@ -49,29 +55,16 @@ int list(const std::string& topic) {
         "or lame_lambda + shear_modulus.\n");
   } else if (topic == "shapes") {
     std::printf("Shape functions (simulation.shape) [default bspline2]:\n");
-    row("linear", "tent functions, 2 nodes per direction; cheap, cell-crossing noise (Sulsky et al. 1994)");
-    row("gimp", "uniform GIMP: fixed particle half-length, 3 nodes per direction (Bardenhagen & Kober 2004)");
-    row("cpgimp", "contiguous-particle GIMP: half-length follows the stretch, up to 4 nodes per direction");
-    row("cpdi", "CPDI1 parallelogram domains updated with F (Sadeghirad et al. 2011)");
-    row("bspline2", "quadratic B-spline, 3 nodes per direction (Steffen et al. 2008)");
-    row("bspline3", "cubic B-spline, 4 nodes per direction");
+    rows(scene::shape_choices);
   } else if (topic == "transfers") {
     std::printf("Particle-grid transfers (simulation.transfer) [default apic]:\n");
-    row("pic", "v_p = sum w v_i: stable, dissipative");
-    row("flip", "v_p += sum w (v_i^new - v_i), blended with PIC by flip_ratio [default 0.99]");
-    row("apic", "affine PIC, conserves angular momentum (Jiang et al. 2015)");
-    row("mls", "MLS-MPM, needs bspline2 or bspline3 (Hu et al. 2018)");
+    rows(transfer::transfer_choices);
   } else if (topic == "schemes") {
     std::printf("Stress-update orders (simulation.scheme) [default usl]:\n");
-    row("usf", "update stress first, from the velocity at the start of the step");
-    row("usl", "update stress last, from the updated grid velocity");
-    row("musl", "modified USL: remap updated particle momentum, then update stress");
+    rows(transfer::scheme_choices);
   } else if (topic == "boundaries") {
     std::printf("Grid face conditions ([grid] boundary = { x_min = ..., ... }) [default slip]:\n");
-    row("slip", "zero normal velocity; tangential velocity free");
-    row("fixed", "zero velocity");
-    row("open", "nothing imposed; a particle leaving the grid stops the run");
-    row("{velocity=[..]}", "prescribed velocity, m/s, numbers or expressions of t");
+    rows(boundary::wall_choices);
   } else if (topic == "geometries") {
     std::printf("Body geometries ([[body]] geometry = { KIND = {...} }), lengths in m:\n");
     row("box", "{ min = [..], max = [..] }");
@@ -84,6 +77,8 @@ int list(const std::string& topic) {
   } else if (topic == "fields") {
     std::printf("Particle output fields ([output] fields = \"all\" or a list):\n");
     for (const auto& f : scene::particle_field_names()) std::printf("  %s\n", f.c_str());
+    for (const auto& f : scene::state_output_names())
+      std::printf("  %-22s (the history of a material model; only with a model that has it)\n", f.c_str());
   } else {
     std::fprintf(stderr, "error: unknown topic '%s'%s\n", topic.c_str(),
                  scene::suggestion(topic, list_topics()).c_str());

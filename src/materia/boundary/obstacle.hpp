@@ -11,6 +11,7 @@
 #include <cmath>
 #include <string>
 #include <vector>
+#include "materia/core/coulomb.hpp"
 
 #include "materia/boundary/signed_distance.hpp"
 #include "materia/core/error.hpp"
@@ -62,9 +63,9 @@ inline Vec<D> collide(const Vec<D>& v, const Vec<D>& n, Real mu) {
   const Real vn = dot(v, n);
   if (vn >= 0) return v;
   const Vec<D> vt = v - vn * n;
-  const Real t = norm(vt);
-  if (!(t > -mu * vn)) return Vec<D>{};
-  return (1 + mu * vn / t) * vt;
+  const Real share = coulomb_share(norm(vt), -mu * vn);
+  if (share == 1) return Vec<D>{};
+  return (1 - share) * vt;
 }
 
 /// Normal from the distance gradient, or zero where it vanishes.

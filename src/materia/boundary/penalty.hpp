@@ -24,6 +24,7 @@
 #include <algorithm>
 #include <cmath>
 #include <vector>
+#include "materia/core/coulomb.hpp"
 
 #include "materia/boundary/obstacle.hpp"
 #include "materia/shape/weights.hpp"
@@ -139,7 +140,7 @@ inline Collision penalty_friction(const Obstacle& ob, const std::vector<NodeImpu
     const Real t = norm(vt);
     if (!(t > 0)) continue;
     const Real bound = ob.friction * jn / m;  // infinity for "stick"
-    const Vec<3> v2 = v - (bound >= t ? Real(1) : bound / t) * vt;
+    const Vec<3> v2 = v - coulomb_share(t, bound) * vt;
     const Vec<3> j = m * (v2 - v);
     c.removed -= dot(j, v2);  // the friction work against the slip that remains (as collide_grid)
     c.tangential += j;

@@ -1,8 +1,11 @@
 // Grid-face boundary conditions applied to a node velocity field, with reflective ghost nodes.
 #pragma once
+#include <array>
+
 #include <algorithm>
 #include <array>
 #include <vector>
+#include "materia/core/names.hpp"
 
 #include "materia/grid/grid.hpp"
 
@@ -15,6 +18,14 @@ enum class WallKind {
   open,      ///< nothing imposed (a particle leaving the grid is an error)
   velocity,  ///< prescribed velocity (numbers or expressions of t)
 };
+
+/// Names ([grid] boundary = { x_min = NAME, ... }) and what `materia list` says of each.
+inline constexpr std::array<Named<WallKind>, 4> wall_choices = {{
+    {WallKind::slip, "slip", "zero normal velocity; tangential velocity free"},
+    {WallKind::fixed, "fixed", "zero velocity"},
+    {WallKind::open, "open", "nothing imposed; a particle leaving the grid stops the run"},
+    {WallKind::velocity, "velocity", "{ velocity = [..] }: prescribed velocity, m/s, numbers or expressions of t"},
+}};
 
 /// One face's condition; `velocity` (m/s) is evaluated at the current time by the caller.
 template <int D>

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <vector>
+#include "materia/core/coulomb.hpp"
 
 #include "materia/core/vec.hpp"
 
@@ -76,9 +77,9 @@ Vec<D> coulomb_correction(const Vec<D>& v, const Vec<D>& v_ref, const Vec<D>& n,
   if (!(dn > 0) && !compressed) return Vec<D>{};
   const Real an = std::abs(dn);
   const Vec<D> dt = dv - dn * n;
-  const Real t = norm(dt);
-  if (mu == stick || t <= mu * an) return dv;  // stick (mu = infinity: also when an = 0)
-  return dn * n + (mu * an / t) * dt;
+  const Real share = coulomb_share(norm(dt), mu == stick ? stick : mu * an);  // stick: also when an = 0
+  if (share == 1) return dv;
+  return dn * n + share * dt;
 }
 
 /// Signed node-to-edge distance of Hammerquist & Nairn (2018): from the extrapolated offset

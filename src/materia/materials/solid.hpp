@@ -51,7 +51,11 @@ struct Solid {
     Real plastic_work = 0;
     const Mat<3> dev = Strength::deviatoric_stress(p.strength, F, L, dt, st.second, plastic_work);
     Mat<3> sigma = dev;
-    const Real pressure = Eos::pressure(p.eos, J);
+    Real pressure;
+    if constexpr (has_state<Eos>)  // an EOS with history (internal energy, burn fraction) takes its State
+      pressure = Eos::pressure(p.eos, J, st.first);
+    else
+      pressure = Eos::pressure(p.eos, J);
     for (int i = 0; i < 3; ++i) sigma(i, i) -= pressure;
     s.stress = block_of<D>(sigma);
     const Real volume = s.volume0 * J;

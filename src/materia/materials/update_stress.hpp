@@ -27,15 +27,15 @@ inline void deformation_step(const T* F, const T* L, Real dt, T* out) {
     }
 }
 
-/// F = (I + dt L) F of particle i (and the Tait fluid's regularisation), L its velocity gradient
-/// of the step.
+/// F = (I + dt L) F of particle i, L its velocity gradient of the step, then the model's
+/// regularize(F) where it has one (the Tait fluid keeps only J).
 template <class Model, int D>
 inline void advance_deformation(particles::ParticleSet<D>& p, std::size_t i, const Mat<D>& L, Real dt) {
   Mat<D>& F = p.deformation[i];
   Real f[D * D];  // formed in registers, then stored (no matrix temporaries in memory)
   deformation_step<D>(F.c.data(), L.c.data(), dt, f);
   for (int k = 0; k < D * D; ++k) F.c[static_cast<std::size_t>(k)] = f[k];
-  if constexpr (std::is_same_v<Model, TaitFluid>) TaitFluid::regularize(F);
+  if constexpr (requires { Model::template regularize<D>(F); }) Model::template regularize<D>(F);
 }
 
 /// The view of particle i's material state that a model updates (L its velocity gradient).

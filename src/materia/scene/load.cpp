@@ -16,41 +16,16 @@
 namespace materia::scene {
 
 const char* shape_name(ShapeKind s) {
-  switch (s) {
-    case ShapeKind::linear: return "linear";
-    case ShapeKind::gimp: return "gimp";
-    case ShapeKind::cpgimp: return "cpgimp";
-    case ShapeKind::cpdi: return "cpdi";
-    case ShapeKind::bspline2: return "bspline2";
-    case ShapeKind::bspline3: return "bspline3";
-  }
-  return "?";
+  return name_of(shape_choices, s).data();
 }
 const char* transfer_name(transfer::Transfer t) {
-  switch (t) {
-    case transfer::Transfer::pic: return "pic";
-    case transfer::Transfer::flip: return "flip";
-    case transfer::Transfer::apic: return "apic";
-    case transfer::Transfer::mls: return "mls";
-  }
-  return "?";
+  return name_of(transfer::transfer_choices, t).data();
 }
 const char* scheme_name(transfer::Scheme s) {
-  switch (s) {
-    case transfer::Scheme::usf: return "usf";
-    case transfer::Scheme::usl: return "usl";
-    case transfer::Scheme::musl: return "musl";
-  }
-  return "?";
+  return name_of(transfer::scheme_choices, s).data();
 }
 const char* wall_name(boundary::WallKind k) {
-  switch (k) {
-    case boundary::WallKind::slip: return "slip";
-    case boundary::WallKind::fixed: return "fixed";
-    case boundary::WallKind::open: return "open";
-    case boundary::WallKind::velocity: return "velocity";
-  }
-  return "?";
+  return name_of(boundary::wall_choices, k).data();
 }
 
 const std::vector<std::string>& particle_field_names() {
@@ -69,14 +44,12 @@ std::array<int, 3> Scene::cells() const {
 
 namespace {
 
-template <class E>
-E pick(const std::string& v, const std::vector<std::string>& names, const std::vector<E>& values) {
-  return values[static_cast<std::size_t>(std::find(names.begin(), names.end(), v) - names.begin())];
+/// The value of a choice read from `key` (one of the table's names; `fallback` when absent).
+template <class E, std::size_t N>
+E pick(const TableReader& r, const std::string& key, const std::array<Named<E>, N>& table,
+       const std::string& fallback) {
+  return *value_of(table, r.choice(key, names_of(table), fallback));
 }
-
-const std::vector<std::string> shape_names = {"linear", "gimp", "cpgimp", "cpdi", "bspline2", "bspline3"};
-const std::vector<std::string> transfer_names = {"pic", "flip", "apic", "mls"};
-const std::vector<std::string> scheme_names = {"usf", "usl", "musl"};
 const std::vector<std::string> face_names = {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"};
 
 void read_simulation(toml::table& t, const std::string& file, Scene& s) {
@@ -108,18 +81,12 @@ void read_simulation(toml::table& t, const std::string& file, Scene& s) {
   set.time_step.min_dt = tr.real("min", "s", 0.0);
   tr.non_negative("min", set.time_step.min_dt);
 
-  s.shape = pick<ShapeKind>(r.choice("shape", shape_names, "bspline2"), shape_names,
-                            {ShapeKind::linear, ShapeKind::gimp, ShapeKind::cpgimp, ShapeKind::cpdi,
-                             ShapeKind::bspline2, ShapeKind::bspline3});
-  set.transfer = pick<transfer::Transfer>(
-      r.choice("transfer", transfer_names, "apic"), transfer_names,
-      {transfer::Transfer::pic, transfer::Transfer::flip, transfer::Transfer::apic, transfer::Transfer::mls});
+  s.shape = pick(r, "shape", shape_choices, "bspline2");
+  set.transfer = pick(r, "transfer", transfer::transfer_choices, "apic");
   set.flip_ratio = r.real("flip_ratio", "-", 0.99);
   if (!(set.flip_ratio >= 0 && set.flip_ratio <= 1)) r.fail("flip_ratio", "must lie in [0, 1]");
-  set.scheme = pick<transfer::Scheme>(r.choice("scheme", scheme_names, "usl"), scheme_names,
-                                      {transfer::Scheme::usf, transfer::Scheme::usl, transfer::Scheme::musl});
-  const std::vector<std::string> kernel_names = {"fast", "reference"};
-  set.kernels = r.choice("kernels", kernel_names, "fast") == "fast" ? solver::Kernels::fast : solver::Kernels::reference;
+  set.scheme = pick(r, "scheme", transfer::scheme_choices, "usl");
+  set.kernels = pick(r, "kernels", solver::kernel_choices, "fast");
   if (set.transfer == transfer::Transfer::mls && s.shape != ShapeKind::bspline2 && s.shape != ShapeKind::bspline3)
     r.fail("transfer",
            "= \"mls\" needs shape = \"bspline2\" or \"bspline3\" (MLS-MPM uses the constant B-spline "
@@ -158,7 +125,8 @@ void read_grid(toml::table& t, const std::string& file, Scene& s) {
   toml::table& bt = *r.table("boundary");
   std::vector<std::string> faces(face_names.begin(), face_names.begin() + 2 * s.dimension);
   TableReader br(bt, file, "[grid] boundary", faces);
-  const std::vector<std::string> kinds = {"slip", "fixed", "open"};
+  std::vector<std::string> kinds = names_of(boundary::wall_choices);  // velocity is written as a table
+  std::erase(kinds, std::string(name_of(boundary::wall_choices, boundary::WallKind::velocity)));
   for (int f = 0; f < 2 * s.dimension; ++f) {
     const std::string& face = face_names[static_cast<std::size_t>(f)];
     Wall& w = s.walls[static_cast<std::size_t>(f)];
@@ -171,8 +139,7 @@ void read_grid(toml::table& t, const std::string& file, Scene& s) {
     }
     if (n && !n->is_string()) br.fail(face, "must be \"slip\", \"fixed\", \"open\" or { velocity = [...] }");
     const std::string k = br.choice(face, kinds, "slip");
-    w.kind = pick<boundary::WallKind>(k, kinds,
-                                      {boundary::WallKind::slip, boundary::WallKind::fixed, boundary::WallKind::open});
+    w.kind = *value_of(boundary::wall_choices, k);
   }
 }
 

@@ -125,8 +125,13 @@ const std::vector<ModelInfo>& material_catalog() {
     solid.summary = "sigma = s - p I: an equation of state [material.eos] and a strength model [material.strength]";
     solid.dimensions = "1, 2, 3";
     solid.params.push_back({"density", "kg/m^3", "reference density rho0", ""});
-    solid.params.push_back({"eos", "table", "model = " + names_of(mm::EquationsOfState{}).front() + " ...", ""});
-    solid.params.push_back({"strength", "table", "model = " + names_of(mm::StrengthModels{}).front() + " ...", ""});
+    auto choices = [](const std::vector<std::string>& n) {
+      std::string s;
+      for (std::size_t i = 0; i < n.size(); ++i) s += (i ? " | " : "") + n[i];
+      return "{ model = " + s + ", ... } (its keys below)";
+    };
+    solid.params.push_back({"eos", "table", choices(names_of(mm::EquationsOfState{})), ""});
+    solid.params.push_back({"strength", "table", choices(names_of(mm::StrengthModels{})), ""});
     c.push_back(solid);
     mm::for_each_type(mm::EquationsOfState{}, [&](auto t) { c.push_back(info_of<typename decltype(t)::type>("eos")); });
     mm::for_each_type(mm::StrengthModels{},

@@ -21,6 +21,19 @@ namespace materia::scene {
 /// Shape function families.
 enum class ShapeKind { linear, gimp, cpgimp, cpdi, bspline2, bspline3 };
 
+/// Names (simulation.shape) and what `materia list` says of each.
+inline constexpr std::array<Named<ShapeKind>, 6> shape_choices = {{
+    {ShapeKind::linear, "linear",
+     "tent functions, 2 nodes per direction; cheap, cell-crossing noise (Sulsky et al. 1994)"},
+    {ShapeKind::gimp, "gimp",
+     "uniform GIMP: fixed particle half-length, 3 nodes per direction (Bardenhagen & Kober 2004)"},
+    {ShapeKind::cpgimp, "cpgimp",
+     "contiguous-particle GIMP: half-length follows the stretch, up to 4 nodes per direction"},
+    {ShapeKind::cpdi, "cpdi", "CPDI1 parallelogram domains updated with F (Sadeghirad et al. 2011)"},
+    {ShapeKind::bspline2, "bspline2", "quadratic B-spline, 3 nodes per direction (Steffen et al. 2008)"},
+    {ShapeKind::bspline3, "bspline3", "cubic B-spline, 4 nodes per direction"},
+}};
+
 /// A face condition as written in the scene (wall velocity as expressions of t).
 struct Wall {
   boundary::WallKind kind = boundary::WallKind::slip;

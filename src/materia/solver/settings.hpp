@@ -1,5 +1,8 @@
 // Run-time settings of the explicit solver, all chosen outside the particle loops.
 #pragma once
+#include <array>
+
+#include "materia/core/names.hpp"
 #include "materia/core/vec.hpp"
 #include "materia/transfer/transfer.hpp"
 
@@ -20,6 +23,10 @@ struct TimeStepControl {
 /// plain reference loops (transfer/reference/, the scalar stress update), which the fast ones are
 /// checked against (tests/integration/reference_path_test.py).
 enum class Kernels { fast, reference };
+inline constexpr std::array<Named<Kernels>, 2> kernel_choices = {{
+    {Kernels::fast, "fast", "the CPU passes in vector lanes, local grids and colours (the default)"},
+    {Kernels::reference, "reference", "plain textbook loops, serial: to check the fast passes against"},
+}};
 
 /// Solver settings of a run.
 template <int D>

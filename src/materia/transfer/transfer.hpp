@@ -1,6 +1,9 @@
 // The closed choices of particle-grid transfer and stress-update order.
 #pragma once
+#include <array>
 #include <type_traits>
+
+#include "materia/core/names.hpp"
 
 #include "materia/shape/kernels_1d.hpp"
 
@@ -10,6 +13,19 @@ namespace materia::transfer {
 enum class Transfer { pic, flip, apic, mls };
 /// Where the stress update sits in the step (Bardenhagen 2002; Nairn 2003).
 enum class Scheme { usf, usl, musl };
+
+/// Names (simulation.transfer, simulation.scheme) and what `materia list` says of each.
+inline constexpr std::array<Named<Transfer>, 4> transfer_choices = {{
+    {Transfer::pic, "pic", "v_p = sum w v_i: stable, dissipative"},
+    {Transfer::flip, "flip", "v_p += sum w (v_i^new - v_i), blended with PIC by flip_ratio [default 0.99]"},
+    {Transfer::apic, "apic", "affine PIC, conserves angular momentum (Jiang et al. 2015)"},
+    {Transfer::mls, "mls", "MLS-MPM, needs bspline2 or bspline3 (Hu et al. 2018)"},
+}};
+inline constexpr std::array<Named<Scheme>, 3> scheme_choices = {{
+    {Scheme::usf, "usf", "update stress first, from the velocity at the start of the step"},
+    {Scheme::usl, "usl", "update stress last, from the updated grid velocity"},
+    {Scheme::musl, "musl", "modified USL: remap updated particle momentum, then update stress"},
+}};
 
 /// Shapes with a constant APIC inertia tensor D_p = inertia h^2 I (the B-splines). Only these carry
 /// MLS-MPM, whose force and velocity gradient use D_p^-1 (Hu et al. 2018).
