@@ -286,7 +286,7 @@ def case_threads_2d(tmp):
 def case_threads_3d(tmp):
     compare_threads(tmp, scene_3d(), "flip_bspline2", 25)
     compare_threads(tmp, scene_3d(shape="cpdi", transfer="pic", scheme="usl"), "pic_cpdi", 20)
-    # The P2G passes with their set-up in vector lanes (transfer/p2g_linear.hpp, p2g_mls.hpp).
+    # The P2G passes with their set-up in vector lanes (transfer/cpu/p2g_linear.hpp, p2g_mls.hpp).
     compare_threads(tmp, scene_3d(shape="linear", transfer="flip", scheme="usl"), "flip_linear", 25)
     compare_threads(tmp, scene_3d(shape="linear", transfer="apic", scheme="usf"), "apic_linear_usf", 20)
     compare_threads(tmp, scene_3d(transfer="mls", scheme="usl"), "mls_bspline2", 25)

@@ -12,6 +12,7 @@ import sys
 
 LOWER = {
     "core": [],
+    "parallel": [],
     "grid": ["core"],
     "shape": ["core", "grid"],
     "particles": ["core"],
@@ -25,6 +26,10 @@ LOWER = {
     "app": ["core", "grid", "particles", "shape", "transfer", "materials", "boundary", "contact", "solver", "scene",
             "io"],
 }
+# Every module above core may run loops through the parallel layer.
+for m in LOWER:
+    if m not in ("core", "parallel"):
+        LOWER[m].append("parallel")
 # Known crossings (file, included module): boundary/penalty.hpp deposits its springs through the P2G
 # weights (ARCHITECTURE.md, modules).
 EXCEPTIONS = {("boundary/penalty.hpp", "shape"), ("boundary/penalty.hpp", "transfer")}

@@ -1,5 +1,5 @@
 // G2P sums of a group of particles sharing a stencil base, a particle per vector lane
-// (transfer/group_sums.hpp), against the per-particle sum factorisation (transfer/separable.hpp);
+// (transfer/cpu/group_sums.hpp), against the per-particle sum factorisation (transfer/separable.hpp);
 // and the within-bin sort by stencil base that forms the groups (grid/particle_blocks.hpp).
 #include <gtest/gtest.h>
 
@@ -12,13 +12,13 @@
 
 #include "materia/grid/particle_blocks.hpp"
 #include "materia/shape/kernels_1d.hpp"
-#include "materia/transfer/group_sums.hpp"
+#include "materia/transfer/cpu/group_sums.hpp"
 #include "materia/transfer/separable.hpp"
 
 using namespace materia;
 using transfer::group_lanes;
 using transfer::GroupLanes;
-using transfer::Lanes;
+using materia::Lanes;
 
 namespace {
 

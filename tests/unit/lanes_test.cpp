@@ -1,6 +1,6 @@
 // The stress update in lanes (materials/update_stress.hpp, update_lanes): its two ways in (eight
 // consecutive particles in place, any others gathered) bit for bit, and against the scalar model;
-// the 8 x 8 transposes it rests on (core/lanes8.hpp); and the particle checks eight at a time
+// the 8 x 8 transposes it rests on (core/simd.hpp); and the particle checks eight at a time
 // (solver/checks.hpp) against the particle-by-particle verdict.
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include <limits>
 #include <random>
 
-#include "materia/core/lanes8.hpp"
+#include "materia/core/simd.hpp"
 #include "materia/materials/update_stress.hpp"
 #include "materia/solver/checks.hpp"
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -112,6 +113,7 @@ std::vector<Mat<D>> run(const Reference& r) {
   std::vector<Mat<D>> at_checks;
   long step = 0;
   std::size_t next = 0;
+  Real worst = 0;
   const Real tol = r.tolerance * r.scale;
   for (const auto& [L, steps] : r.segments) {
     EXPECT_EQ(L.size(), static_cast<std::size_t>(D * D)) << r.file;
@@ -124,9 +126,11 @@ std::vector<Mat<D>> run(const Reference& r) {
       for (; next < r.checks.size() && r.checks[next].step == step; ++next) {
         const Check& c = r.checks[next];
         SCOPED_TRACE(r.file + " at step " + std::to_string(step));
-        for (int k = 0; k < D * D; ++k)
-          EXPECT_NEAR(p.stress[0].c[static_cast<std::size_t>(k)], c.stress[static_cast<std::size_t>(k)], tol)
-              << "stress component " << k;
+        for (int k = 0; k < D * D; ++k) {
+          const Real got = p.stress[0].c[static_cast<std::size_t>(k)], want = c.stress[static_cast<std::size_t>(k)];
+          EXPECT_NEAR(got, want, tol) << "stress component " << k;
+          worst = std::max(worst, std::abs(got - want));
+        }
         if (c.strain_energy) {
           EXPECT_NEAR(p.strain_energy[0], *c.strain_energy, tol) << "strain energy";
         }
@@ -142,6 +146,8 @@ std::vector<Mat<D>> run(const Reference& r) {
     }
   }
   EXPECT_EQ(next, r.checks.size()) << r.file << ": a check beyond the path's end";
+  std::printf("  %-40s max |stress - closed form| / scale = %.2e (tolerance %.0e)\n", r.file.c_str(), worst / r.scale,
+              r.tolerance);
   return at_checks;
 }
 

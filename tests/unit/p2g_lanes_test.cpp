@@ -1,7 +1,7 @@
 // The 3D linear P2G that sums a cell's particles with the stencil nodes in vector lanes
-// (transfer/p2g_linear.hpp) against node sums formed particle by particle and node by node from
+// (transfer/cpu/p2g_linear.hpp) against node sums formed particle by particle and node by node from
 // the definitions: m_i = sum w m, (m v)_i = sum w m v, f_i = -sum J V0 sigma grad w, f_ext_i = sum w m b;
-// and the MLS P2G with its set-up in lanes (transfer/p2g_mls.hpp) against the per-particle kernel.
+// and the MLS P2G with its set-up in lanes (transfer/cpu/p2g_mls.hpp) against the per-particle kernel.
 #include <gtest/gtest.h>
 #include <omp.h>
 

@@ -12,8 +12,9 @@ velocity field cannot slip: show it (deformable floor, one field; omega R / v_c 
 The cylinder is seeded on concentric rings (make_cylinder.ring_disk of example 06: a particle file
 written next to the results), so that its surface is round; scene.toml's lattice-seeded cylinder
 ends in flat facets and slides without spinning enough (run as information in full mode).
-Full: h = 0.005 m, asserts the VERIFICATION.md targets. Fast: h = 0.01 m, asserts what this
-grid meets with a margin (README.md). Both to t = 0.4 s, contact.detection = "distance";
+Full: h = 0.005 m, asserts the VERIFICATION.md targets. Fast: h = 0.01 m, asserts the velocity targets
+and the direction of friction (more friction: less acceleration, more spin) as physics, and what this
+grid meets with a margin as regression bounds (README.md). Both to t = 0.4 s, contact.detection = "distance";
 detection = "nodes" (mu = 0.5) is run and recorded as information.
 """
 import csv
@@ -143,22 +144,33 @@ def main():
     sl, ro, si = res["slip_mu0.1"], res["roll_mu0.5"], res["single_field"]
     wr = sl["wR_over_vc_exact"]
     # Fast (h = 0.01, ring-seeded cylinder) measured: max |v_c/(a t) - 1| 0.12 % (slip), 1.07 % (no
-    # slip); omega R / v_c 0.2075-0.2324 (slip: 6.6 % from exact), fitted 0.994 (no slip).
-    v_tol_slip, v_tol_roll = (0.01, 0.03) if args.fast else (0.03, 0.03)
-    rep.check(f"slip (mu = 0.1): max |v_c/(a t) - 1|, t = 0.1..0.4 s, a = {sl['a_exact']:.4f}",
-              sl["v_ratio_dev_max"], f"<= {v_tol_slip}", sl["v_ratio_dev_max"] <= v_tol_slip)
-    rep.check(f"no slip (mu = 0.5): max |v_c/(a t) - 1|, t = 0.1..0.4 s, a = {ro['a_exact']:.4f}",
-              ro["v_ratio_dev_max"], f"<= {v_tol_roll}", ro["v_ratio_dev_max"] <= v_tol_roll)
+    # slip); omega R / v_c 0.2075-0.2324 (slip: 6.6 % from exact), fitted 0.994 (no slip). Fast asserts the
+    # VERIFICATION.md velocity target (physics) and, as regression bounds, the tighter slip velocity bound
+    # and the looser omega R / v_c band this grid meets; plus the direction of friction (physics).
+    v_tol = 0.03                                      # VERIFICATION.md, both cases
+    for what, r_ in (("slip (mu = 0.1)", sl), ("no slip (mu = 0.5)", ro)):
+        rep.physics(f"{what}: max |v_c/(a t) - 1|, t = 0.1..0.4 s, a = {r_['a_exact']:.4f}",
+                    r_["v_ratio_dev_max"], f"<= {v_tol}", r_["v_ratio_dev_max"] <= v_tol)
+    if args.fast:
+        v_tol_slip = 0.01
+        rep.regression(f"slip (mu = 0.1): max |v_c/(a t) - 1|, t = 0.1..0.4 s, a = {sl['a_exact']:.4f}",
+                       sl["v_ratio_dev_max"], f"<= {v_tol_slip}", sl["v_ratio_dev_max"] <= v_tol_slip)
     w_tol = 0.10 if args.fast else 0.05  # fast: what h = 0.01 meets with a margin; full: the target
     rep.check(f"slip (mu = 0.1): max |(omega R / v_c) / {wr:.4f} - 1| at every frame, t = 0.1..0.4 s", sl["wR_dev_max"],
               f"<= {w_tol} (measured omega R / v_c {sl['wR_over_vc_min']:.4f}..{sl['wR_over_vc_max']:.4f})",
-              sl["wR_dev_max"] <= w_tol)
-    rep.check("no slip (mu = 0.5): omega R / v_c fitted over t = 0.1..0.4 s", ro["wR_over_vc_fit"],
-              "1 +- 0.03 (rolls)", abs(ro["wR_over_vc_fit"] - 1) <= 0.03)
+              sl["wR_dev_max"] <= w_tol, tier="regression" if args.fast else "physics")
+    rep.physics("no slip (mu = 0.5): omega R / v_c fitted over t = 0.1..0.4 s", ro["wR_over_vc_fit"],
+                "1 +- 0.03 (rolls)", abs(ro["wR_over_vc_fit"] - 1) <= 0.03)
     dev = abs(si["wR_over_vc_fit"] / wr - 1)
-    rep.check(f"single field cannot slip: |(omega R / v_c) / {wr:.4f} - 1|, omega R / v_c fitted over t = 0.1..0.4 s",
-              dev, f"> 0.5 (omega R / v_c = {si['wR_over_vc_fit']:.3f}; 1 = no slip)",
-              dev > 0.5 and si["wR_over_vc_fit"] > 0)
+    rep.physics(f"single field cannot slip: |(omega R / v_c) / {wr:.4f} - 1|, omega R / v_c fitted over t = 0.1..0.4 s",
+                dev, f"> 0.5 (omega R / v_c = {si['wR_over_vc_fit']:.3f}; 1 = no slip)",
+                dev > 0.5 and si["wR_over_vc_fit"] > 0)
+    if args.fast:  # the direction of friction, no constant
+        rep.physics("more friction, less acceleration: fitted a (t >= 0.1 s), mu = 0.5 (left) below mu = 0.1 (right)",
+                    [ro["a_fit"], sl["a_fit"]], "0 < left < right", 0 < ro["a_fit"] < sl["a_fit"])
+        rep.physics("more friction, more spin: fitted omega R / v_c, mu = 0.1 (left) below mu = 0.5 (right)",
+                    [sl["wR_over_vc_fit"], ro["wR_over_vc_fit"]], "0 < left < right",
+                    0 < sl["wR_over_vc_fit"] < ro["wR_over_vc_fit"])
     for name, r in res.items():
         print(f"INFO c1_rolling_cylinder: {name}: v_c/(a t) {r['v_ratio_min']:.4f}..{r['v_ratio_max']:.4f}, fitted a "
               f"{r['a_fit']:.4f} (exact {r['a_exact']:.4f}); omega R / v_c {r['wR_over_vc_min']:.4f}..{r['wR_over_vc_max']:.4f}, "

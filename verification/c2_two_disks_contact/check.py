@@ -10,7 +10,9 @@ nodal kinetic energy the contact corrections remove, see README.md); rebound and
 (gap > 2 h at 3.5 s); no sticking: the contact force is never attractive, contact is released, and
 against the single-field run of the same scene (contact.fields = "single", i.e. V7) the rebound
 is not later and not slower. Other schemes, transfers and "distance" detection are run and printed
-(INFO, not asserted). Full: h = 0.01 m (and the primary at 0.02 m, INFO). Fast: h = 0.02 m.
+(INFO, not asserted). Full: h = 0.01 m (and the primary at 0.02 m, INFO). Fast: h = 0.02 m, the same
+targets (all physics), and: no tangential force in the frictionless contact, momentum conserved to
+round-off by every variant.
 """
 import csv
 import os
@@ -152,25 +154,33 @@ def main():
                 **{k: strip(r) for k, r in res.items()}}
 
     r, s = res[PRIMARY[0]], res[SINGLE[0]]
-    rep.check("KE0 (J/m) vs 2.5133 (seeded disk area)", r["ke0"], f"within {ke0_tol:.1%}",
-              abs(r["ke0"] / KE0_EXACT - 1) <= ke0_tol)
-    rep.check("USF+FLIP, nodes: max |total momentum| (kg m/s per m)", r["momentum_max"],
-              f"<= {P_TOL_REL:g} x {P_DISK:.3f}", r["momentum_max"] <= P_TOL_REL * P_DISK)
-    rep.check("USF+FLIP, nodes: max |(KE + strain)/KE0 - 1| to t = 3.5 s", r["energy_dev_max"],
-              f"<= {ENERGY_TOL}", r["energy_dev_max"] <= ENERGY_TOL)
-    rep.check("disk 1 rebounds: mean velocity along (1,1)/sqrt2 at t = 3.5 s (m/s)", r["disk1_velocity_end"],
-              "< 0", r["disk1_velocity_end"] < 0)
-    rep.check("disks separate: smallest particle gap at t = 3.5 s (m)", r["gap_end"], f"> 2 h = {2 * h}",
-              r["gap_end"] > 2 * h)
-    rep.check("no sticking: largest attractive contact force on disk 1 / peak push",
-              r["attraction_max"] / r["push_peak"], f"<= {ATTRACT_TOL:g}",
-              r["attraction_max"] <= ATTRACT_TOL * r["push_peak"])
-    rep.check("no sticking: last contact node (s)", r["contact_last"], f"< {RELEASE_AFTER} (released)",
-              r["contact_last"] is not None and r["contact_last"] < RELEASE_AFTER)
-    rep.check("no sticking: rebound complete (disk 1 velocity within 0.2 % of V0 of its final value) at t (s)",
-              r["t_free"], f"<= single field's {s['t_free']:.2f} + {FREE_TOL}", r["t_free"] <= s["t_free"] + FREE_TOL)
+    rep.physics("KE0 (J/m) vs 2.5133 (seeded disk area)", r["ke0"], f"within {ke0_tol:.1%}",
+                abs(r["ke0"] / KE0_EXACT - 1) <= ke0_tol)
+    rep.physics("USF+FLIP, nodes: max |total momentum| (kg m/s per m)", r["momentum_max"],
+                f"<= {P_TOL_REL:g} x {P_DISK:.3f}", r["momentum_max"] <= P_TOL_REL * P_DISK)
+    rep.physics("USF+FLIP, nodes: max |(KE + strain)/KE0 - 1| to t = 3.5 s", r["energy_dev_max"],
+                f"<= {ENERGY_TOL}", r["energy_dev_max"] <= ENERGY_TOL)
+    rep.physics("disk 1 rebounds: mean velocity along (1,1)/sqrt2 at t = 3.5 s (m/s)", r["disk1_velocity_end"],
+                "< 0", r["disk1_velocity_end"] < 0)
+    rep.physics("disks separate: smallest particle gap at t = 3.5 s (m)", r["gap_end"], f"> 2 h = {2 * h}",
+                r["gap_end"] > 2 * h)
+    rep.physics("no sticking: largest attractive contact force on disk 1 / peak push",
+                r["attraction_max"] / r["push_peak"], f"<= {ATTRACT_TOL:g}",
+                r["attraction_max"] <= ATTRACT_TOL * r["push_peak"])
+    rep.physics("no sticking: last contact node (s)", r["contact_last"], f"< {RELEASE_AFTER} (released)",
+                r["contact_last"] is not None and r["contact_last"] < RELEASE_AFTER)
+    rep.physics("no sticking: rebound complete (disk 1 velocity within 0.2 % of V0 of its final value) at t (s)",
+                r["t_free"], f"<= single field's {s['t_free']:.2f} + {FREE_TOL}", r["t_free"] <= s["t_free"] + FREE_TOL)
     ratio = r["disk1_velocity_end"] / s["disk1_velocity_end"]
-    rep.check("no sticking: rebound speed / single field's", ratio, f">= {SPEED_TOL}", ratio >= SPEED_TOL)
+    rep.physics("no sticking: rebound speed / single field's", ratio, f">= {SPEED_TOL}", ratio >= SPEED_TOL)
+    if args.fast:  # conservation and frictionlessness over every variant run, no measured constant
+        rep.physics("frictionless contact: largest tangential contact force on disk 1 / peak push", r["tangential_max"]
+                    / r["push_peak"], "<= 1e-12 (round-off)", r["tangential_max"] <= 1e-12 * r["push_peak"])
+        names = [PRIMARY[0]] + [n for n, _ in INFO]
+        worst = max(names, key=lambda n: res[n]["momentum_max"])
+        p_max = res[worst]["momentum_max"]
+        rep.physics(f"every contact variant ({len(names)} runs): max |total momentum| (kg m/s per m; largest: {worst})",
+                    p_max, f"<= {P_TOL_REL:g} x {P_DISK:.3f}", p_max <= P_TOL_REL * P_DISK)
     print(f"INFO {CASE}: single field (V7, USF+FLIP): max |E/KE0 - 1| = {s['energy_dev_max']:.4f}, "
           f"rebound {s['disk1_velocity_end']:.4f} m/s, complete at {s['t_free']:.2f} s, KE first drops at "
           f"{s['first_interaction_time']:.2f} s; contact: {r['disk1_velocity_end']:.4f} m/s, {r['t_free']:.2f} s, "

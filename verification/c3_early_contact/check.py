@@ -12,9 +12,11 @@ peak onset within [t_touch - 0.1 h / v_rel, t_touch + 0.2 h / v_rel] = [0.020, 0
 interact early (impulse before touch > 50 %): what the test detects. "logistic" runs with the
 logistic-regression normal too (contact.normal = "logistic", Nairn et al. 2020).
 Full: every target above asserted (FAILs where the code misses them), plus a surface_offset sweep of
-"distance" and other schemes (INFO). Fast: the same runs (about 2 s); asserted are only the targets
-that hold ("nodes" early, "extrapolated" and "logistic" both, "distance" onset) and a regression bound on the
-"distance" impulse fraction (measured 0.287); penalty and smoothing are recorded (INFO).
+"distance" and other schemes (INFO). Fast: the same runs (about 3 s); asserted as physics are the
+targets that hold with a margin ("nodes" early, "extrapolated" and "logistic" both, "distance" onset),
+action = reaction and momentum to round-off for every method, and "distance" below "nodes"; a
+regression bound on the "distance" impulse fraction (<= 0.15, measured 0.095); the other targets
+(penalty and smoothing: known misses; distance's 0.10) are info lines.
 """
 import csv
 import json
@@ -155,20 +157,37 @@ def main():
                 **{k: {kk: vv for kk, vv in r.items() if not kk.endswith("series")} for k, r in res.items()}}
 
     r = res["nodes"]
-    rep.check("nodes: impulse before touch / total (interacts early)", r["before_fraction"], f"> {NODES_BEFORE_MIN}",
-              r["before_fraction"] > NODES_BEFORE_MIN)
+    # "nodes" has no gate by design: the control that this measure sees early contact.
+    rep.physics("nodes: impulse before touch / total (interacts early)", r["before_fraction"], f"> {NODES_BEFORE_MIN}",
+                r["before_fraction"] > NODES_BEFORE_MIN)
     for det in GATED:
         r = res[det]
         asserted = ("before", "onset") if not args.fast else FAST_ASSERTED.get(det, ())
-        if "before" in asserted:
-            rep.check(f"{det}: impulse before touch / total", r["before_fraction"], f"<= {BEFORE_MAX}",
-                      r["before_fraction"] <= BEFORE_MAX)
-        if "onset" in asserted:
-            rep.check(f"{det}: time the force first reaches 50 % of its peak (s)", r["t50"],
-                      f"in [{WINDOW[0]:.3f}, {WINDOW[1]:.3f}]", WINDOW[0] - 1e-9 <= r["t50"] <= WINDOW[1] + 1e-9)
+        before = (f"{det}: impulse before touch / total", r["before_fraction"], f"<= {BEFORE_MAX}",
+                  r["before_fraction"] <= BEFORE_MAX)
+        onset = (f"{det}: time the force first reaches 50 % of its peak (s)", r["t50"],
+                 f"in [{WINDOW[0]:.3f}, {WINDOW[1]:.3f}]", WINDOW[0] - 1e-9 <= r["t50"] <= WINDOW[1] + 1e-9)
+        for what, c in (("before", before), ("onset", onset)):
+            if what in asserted:
+                rep.physics(*c)
+            else:  # fast mode only: the C3 target, recorded; full mode asserts it on the same run
+                rep.info(*c, why="asserted in full mode (the same run)" + (
+                    "; a known miss of the method as published (README.md)" if det in ("penalty", "smoothing") else
+                    "; fast keeps a regression bound instead" if det == "distance" else ""))
         if args.fast and det == "distance":
-            rep.check("distance: impulse before touch / total (fast regression bound; C3 target 0.10 in full mode)",
-                      r["before_fraction"], f"<= {FAST_DISTANCE_BOUND}", r["before_fraction"] <= FAST_DISTANCE_BOUND)
+            rep.regression("distance: impulse before touch / total (fast bound; C3 target 0.10 in full mode)",
+                           r["before_fraction"], f"<= {FAST_DISTANCE_BOUND}",
+                           r["before_fraction"] <= FAST_DISTANCE_BOUND)
+    if args.fast:  # Newton's third law and momentum for every method, and the direction of the gate
+        ar = max(res[d]["action_reaction_max_over_peak"] for d in METHODS)
+        rep.physics(f"every method ({len(METHODS)}): max |F_left + F_right| / peak (action = reaction)", ar,
+                    "<= 1e-12 (round-off)", ar <= 1e-12)
+        pm = max(res[d]["momentum_max_over_body"] for d in METHODS)
+        rep.physics(f"every method ({len(METHODS)}): max |total momentum| / (m v) of one body", pm,
+                    "<= 1e-12 (round-off)", pm <= 1e-12)
+        rep.physics("distance gates early contact: impulse before touch / total, distance (left) below nodes (right)",
+                    [res["distance"]["before_fraction"], res["nodes"]["before_fraction"]], "left < right",
+                    res["distance"]["before_fraction"] < res["nodes"]["before_fraction"])
     for name, r in res.items():
         print(f"INFO {CASE}: {summary(name, r)}")
 

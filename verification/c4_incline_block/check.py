@@ -87,18 +87,27 @@ def main():
     for h in hs:
         for name in ("slip_mu0.3", "frictionless"):
             r = res[(h, name)]
-            rep.check(f"h = {h}: {name} (mu = {r['mu']}): max |v/(a t) - 1|, t = 0.05..0.3 s, a = {r['a_exact']:.4f} m/s^2",
-                      r["v_ratio_dev_max"], f"<= {V_TOL}", r["v_ratio_dev_max"] <= V_TOL)
-            rep.check(f"h = {h}: {name} (mu = {r['mu']}): displacement at t = 0.3 s (m), exact {r['displacement_exact']:.6f}",
-                      r["displacement"], f"within {X_TOL:.0%} (error {r['displacement_rel_err']:+.2e})",
-                      abs(r["displacement_rel_err"]) <= X_TOL)
+            rep.physics(f"h = {h}: {name} (mu = {r['mu']}): max |v/(a t) - 1|, t = 0.05..0.3 s, a = {r['a_exact']:.4f} m/s^2",
+                        r["v_ratio_dev_max"], f"<= {V_TOL}", r["v_ratio_dev_max"] <= V_TOL)
+            rep.physics(f"h = {h}: {name} (mu = {r['mu']}): displacement at t = 0.3 s (m), exact {r['displacement_exact']:.6f}",
+                        r["displacement"], f"within {X_TOL:.0%} (error {r['displacement_rel_err']:+.2e})",
+                        abs(r["displacement_rel_err"]) <= X_TOL)
         for name in ("stick_mu0.7", "mu0.6"):
             s = res[(h, name)]
             what = f"h = {h}: stick (mu = {s['mu']}, gravity ramp {RAMP} s)"
-            rep.check(f"{what}: |mean displacement along the incline| at t = 0.3 s (m)", abs(s["displacement"]),
-                      f"< {STICK_X}", abs(s["displacement"]) < STICK_X)
-            rep.check(f"{what}: |mean velocity| at t = 0.3 s (m/s)", float(np.linalg.norm(s["velocity_end"])),
-                      f"< {STICK_V}", np.linalg.norm(s["velocity_end"]) < STICK_V)
+            rep.physics(f"{what}: |mean displacement along the incline| at t = 0.3 s (m)", abs(s["displacement"]),
+                        f"< {STICK_X}", abs(s["displacement"]) < STICK_X)
+            rep.physics(f"{what}: |mean velocity| at t = 0.3 s (m/s)", float(np.linalg.norm(s["velocity_end"])),
+                        f"< {STICK_V}", np.linalg.norm(s["velocity_end"]) < STICK_V)
+    if args.fast:  # the direction of friction, no constant: with mu = 0.3 it slides slower than without
+        for h in hs:
+            a, b = res[(h, "slip_mu0.3")], res[(h, "frictionless")]
+            va, vb = float(np.linalg.norm(a["velocity_end"])), float(np.linalg.norm(b["velocity_end"]))
+            rep.physics(f"h = {h}: friction slows the block: displacement at 0.3 s (m), mu = 0.3 (left) below mu = 0 "
+                        "(right)", [a["displacement"], b["displacement"]], "0 < left < right",
+                        0 < a["displacement"] < b["displacement"])
+            rep.physics(f"h = {h}: friction slows the block: speed at 0.3 s (m/s), mu = 0.3 (left) below mu = 0 (right)",
+                        [va, vb], "0 < left < right", 0 < va < vb)
     for (h, name), r in res.items():
         extra = (f", v/(a t) {r['v_ratio_min']:.4f}..{r['v_ratio_max']:.4f}, fitted a {r['a_fit']:.4f} "
                  f"(exact {r['a_exact']:.4f})" if "a_fit" in r else "")
@@ -107,9 +116,10 @@ def main():
               f"0.05 s {r['v_abs_max_after_t0']:.3g} m/s{extra}")
     for h in hs:
         c = res[(h, "stick_mu0.7_sudden")]
-        print(f"INFO c4_incline_block: h = {h}: mu = 0.7 with gravity applied at once (the block's normal force "
-              f"oscillates down to 0): moves {c['displacement']:.4g} m, speed at 0.3 s "
-              f"{np.linalg.norm(c['velocity_end']):.3g} m/s (not asserted)")
+        rep.info(f"h = {h}: mu = 0.7, gravity applied at once: |mean displacement| at t = 0.3 s (m)",
+                 abs(c["displacement"]), f"< {STICK_X}", abs(c["displacement"]) < STICK_X,
+                 why="the rigid-block reference does not apply (the block's normal force oscillates down to 0); "
+                 f"speed at 0.3 s {np.linalg.norm(c['velocity_end']):.3g} m/s")
 
     plt = mv.plt()
     fig, ax = plt.subplots(1, 3, figsize=(17, 4.5))

@@ -22,14 +22,15 @@ Runs (h = 0.02 fast, 0.01 full):
   plane of slope 0.2, friction 0 and 0.3, with both methods.
 
 Checked: every particle of every frame lies on or above the triangulated surface (its exact piecewise-
-linear height at the particle's (x, y), computed here from the STL's vertices) to within 1e-9 m; the
-projection was exercised (contact.csv 'pushed' > 0); no mechanical energy is created (E_mech = kinetic +
-strain - external_work, and E_mech + dissipated, stay below 1.01 E0, and E_mech never rises more than
-0.01 E0 above its running minimum); the friction work ('dissipated') is > 0 with friction 0.3 and
-|.| < 1e-6 E0 without; tangential / normal impulse <= mu; with friction the ball ends with less E_mech
-than without. Full mode asserts all of these and FAILS one with this code: with the grid collider,
-friction keeps more E_mech (fast mode records it, INFO, and bounds the measured E_mech losses: regression
-bounds, not physics). With the penalty method the order is asserted in both modes. See README.md.
+linear height at the particle's (x, y), computed here from the STL's vertices) to within 1e-9 m; how
+often the push-out acted (contact.csv 'pushed': an info line, never asserted); no mechanical energy
+is created (E_mech = kinetic + strain - external_work, and E_mech + dissipated, stay below 1.01 E0,
+and E_mech never rises more than 0.01 E0 above its running minimum); the friction work ('dissipated')
+is > 0 with friction 0.3 and |.| < 1e-6 E0 without; tangential / normal impulse <= mu; with friction
+the ball ends with less E_mech than without. Full mode asserts all of these and FAILS one with this
+code: with the grid collider, friction keeps more E_mech (fast mode records it as an info line, and
+bounds the measured E_mech losses: regression bounds, not physics). With the penalty method the order
+is asserted (physics) in both modes. See README.md.
 """
 import csv
 import os
@@ -55,7 +56,7 @@ DROP20_CENTER = [0.38, 0.46, 0.235]  # ball bottom 0.04 m (2 h at h = 0.02) abov
 DROP20_SPEED = 20.0
 DROP20_END = 0.02           # s: contact from about 2 ms to 13 ms
 DOME20_CENTER = [0.42, 0.47, 0.465]  # ball bottom about 0.04 m above the dome (see dome())
-# Fast-mode regression bounds (measured - 0.03; h = 0.02, see README.md): not physics targets.
+# Fast-mode regression bounds (tier "regression"; measured - 0.03; h = 0.02, see README.md): not physics targets.
 FAST_EMECH_END_MIN = {"throw_mu0.3": 0.73, "throw_mu0": 0.69, "pthrow_mu0.3": 0.64, "pthrow_mu0": 0.72}
 EMECH_RISE_MAX = 0.01       # E_mech above its running minimum / E0: no energy created after a loss either
 PUSH_GROUPS = [("5 m/s throws, frames every 2 ms", ("throw_mu0.3", "throw_mu0")),
@@ -388,47 +389,50 @@ def main():
     for name, r in res.items():
         label = (f"{name}: frames with a particle below the surface by > {INSIDE_TOL:g} m (of {r['frames']}); "
                  f"min signed height {r['min_signed_height']:.3e} m at t = {r['t_min_signed_height']:.5f} s")
-        rep.check(label, r["frames_with_particles_inside"], "0", r["frames_with_particles_inside"] == 0)
+        rep.physics(label, r["frames_with_particles_inside"], "0", r["frames_with_particles_inside"] == 0)
+    # The push-out count is a symptom (the grid collider lets particles cross the surface, and the backstop
+    # puts them back): recorded, never asserted, so that a collider that no longer needs it does not fail.
     for label, names in PUSH_GROUPS:
         total = sum(res[n]["pushed_total"] for n in names)
         counts = ", ".join(f"{n} {res[n]['pushed_total']}" for n in names)
-        rep.check(f"{label}: particles put back on the surface (contact.csv 'pushed', total of "
-                  f"{counts})",
-                  total, "> 0", total > 0)
+        rep.info(f"{label}: particles put back on the surface (contact.csv 'pushed', total of {counts})", total,
+                 why="the backstop's work, shown: 0 would mean the collider no longer lets particles through")
     for name, r in res.items():
-        rep.check(f"{name}: max E_mech / E0 - 1 (E_mech = kinetic + strain - external_work)", r["emech_max_rel"],
-                  f"<= {ENERGY_GROWTH_MAX}", r["emech_max_rel"] <= ENERGY_GROWTH_MAX)
-        rep.check(f"{name}: max (E_mech + dissipated) / E0 - 1", r["total_max_rel"], f"<= {ENERGY_GROWTH_MAX}",
-                  r["total_max_rel"] <= ENERGY_GROWTH_MAX)
-        rep.check(f"{name}: largest rise of E_mech above its running minimum / E0",
-                  r["emech_rise_max_over_E0"], f"<= {EMECH_RISE_MAX:g}", r["emech_rise_max_over_E0"] <= EMECH_RISE_MAX)
+        rep.physics(f"{name}: max E_mech / E0 - 1 (E_mech = kinetic + strain - external_work)", r["emech_max_rel"],
+                    f"<= {ENERGY_GROWTH_MAX}", r["emech_max_rel"] <= ENERGY_GROWTH_MAX)
+        rep.physics(f"{name}: max (E_mech + dissipated) / E0 - 1", r["total_max_rel"], f"<= {ENERGY_GROWTH_MAX}",
+                    r["total_max_rel"] <= ENERGY_GROWTH_MAX)
+        rep.physics(f"{name}: largest rise of E_mech above its running minimum / E0",
+                    r["emech_rise_max_over_E0"], f"<= {EMECH_RISE_MAX:g}", r["emech_rise_max_over_E0"] <= EMECH_RISE_MAX)
     for name in [n for n in res if n.endswith("mu0.3")]:
-        rep.check(f"{name}: friction work (dissipated_energy at the end) / E0", res[name]["dissipated_end_over_E0"],
-                  "> 0", res[name]["dissipated_end_over_E0"] > 0)
+        rep.physics(f"{name}: friction work (dissipated_energy at the end) / E0", res[name]["dissipated_end_over_E0"],
+                    "> 0", res[name]["dissipated_end_over_E0"] > 0)
     for name in [n for n in res if n.endswith("mu0.3")]:
         ratio = res[name]["impulse_tangential"] / res[name]["impulse_normal"]
-        rep.check(f"{name}: tangential / normal impulse (Coulomb, mu = 0.3)", ratio, "<= 0.3", ratio <= 0.3)
+        rep.physics(f"{name}: tangential / normal impulse (Coulomb, mu = 0.3)", ratio, "<= 0.3", ratio <= 0.3)
     for name in ("throw_mu0", "steps_mu0", "pthrow_mu0"):
         d = max(abs(res[name]["dissipated_end_over_E0"]), abs(res[name]["dissipated_min_over_E0"]))
-        rep.check(f"{name}: |dissipated_energy| / E0 without friction (max over the run)", d,
-                  f"< {DISSIPATED_ZERO:g}", d < DISSIPATED_ZERO)
+        rep.physics(f"{name}: |dissipated_energy| / E0 without friction (max over the run)", d,
+                    f"< {DISSIPATED_ZERO:g}", d < DISSIPATED_ZERO)
         ratio = res[name]["impulse_tangential"] / res[name]["impulse_normal"]
-        rep.check(f"{name}: tangential / normal impulse without friction", ratio, "<= 1e-12", ratio <= 1e-12)
+        rep.physics(f"{name}: tangential / normal impulse without friction", ratio, "<= 1e-12", ratio <= 1e-12)
     for name in [n for n in res if n.startswith("throw") or n.startswith("pthrow")]:
-        rep.check(f"{name}: nearest particle to a side wall (m; the walls must not touch the ball)",
-                  res[name]["wall_clearance_min"], f"> 2 h = {2 * h:g}", res[name]["wall_clearance_min"] > 2 * h)
+        rep.physics(f"{name}: nearest particle to a side wall (m; the walls must not touch the ball)",
+                    res[name]["wall_clearance_min"], f"> 2 h = {2 * h:g}", res[name]["wall_clearance_min"] > 2 * h)
     a, b = res["throw_mu0.3"]["emech_end_over_E0"], res["throw_mu0"]["emech_end_over_E0"]
     name = f"grid collider: E_mech / E0 at t = {t_end} s, friction 0.3 (left) below frictionless (right)"
-    if fast:
-        print(f"INFO {CASE}: {name}: {a:.4f} vs {b:.4f} ({'met' if a < b else 'NOT met'}; asserted in full mode)")
+    if fast:  # a known miss of the physics target (full mode asserts it and fails): an info line
+        rep.info(name, [a, b], "left < right", a < b,
+                 why="a known miss of the grid collider (its unbooked impact loss is larger without friction); "
+                 "asserted in full mode; the penalty method's order below is asserted in both modes")
         for k, lo in FAST_EMECH_END_MIN.items():
-            rep.check(f"{k}: E_mech / E0 at t = {t_end} s (fast regression bound, not a physics target)",
-                      res[k]["emech_end_over_E0"], f">= {lo}", res[k]["emech_end_over_E0"] >= lo)
+            rep.regression(f"{k}: E_mech / E0 at t = {t_end} s (measured - 0.03, not a physics target)",
+                           res[k]["emech_end_over_E0"], f">= {lo}", res[k]["emech_end_over_E0"] >= lo)
     else:
-        rep.check(name, [a, b], "left < right", a < b)
+        rep.physics(name, [a, b], "left < right", a < b)
     a, b = res["pthrow_mu0.3"]["emech_end_over_E0"], res["pthrow_mu0"]["emech_end_over_E0"]
-    rep.check(f"penalty method (the default): E_mech / E0 at t = {t_end} s, friction 0.3 (left) below frictionless "
-              "(right)", [a, b], "left < right", a < b)
+    rep.physics(f"penalty method (the default): E_mech / E0 at t = {t_end} s, friction 0.3 (left) below frictionless "
+                "(right)", [a, b], "left < right", a < b)
 
     for name, r in res.items():
         extra = "".join(f", {k} {r[k]:.4g}" for k in ("cfl_dt_min", "fixed_dt") if k in r)

@@ -14,9 +14,9 @@ Reference: the classical sliding-to-rolling transition of a bowling ball or bill
 rigid-body dynamics text; here derived above).
 
 Full: h = 0.005 m (ring spacing 2.5 mm), the targets below; fast: h = 0.01 m (the scene), what that
-grid meets with a margin (README.md). Measured from rigid_bodies.csv and contact.csv (rows every
-2 ms); the rolling window is 0.06 s from the first row where the slip speed v - omega R falls below
-1 % of v0.
+grid meets with a margin as regression bounds, and the direction of friction as physics (README.md).
+Measured from rigid_bodies.csv and contact.csv (rows every 2 ms); the rolling window is 0.06 s from
+the first row where the slip speed v - omega R falls below 1 % of v0.
 """
 import os
 import sys
@@ -102,42 +102,51 @@ def main():
         res[mu] = analyse(out, mu)
 
     # Targets: 3 % on the rolling speed and omega R / v (as C1's velocity target), Coulomb to 2 %, the
-    # slip invariant to 3 %. Fast (h = 0.01): what that grid meets with a margin.
+    # slip invariant to 3 %. Fast (h = 0.01): what that grid meets with a margin, as regression bounds (tier
+    # "regression"); the Coulomb ratio, no spin without friction and the direction of friction stay physics.
     tol = 0.05 if fast else 0.03
+    grid = "regression" if fast else "physics"  # the tier of the bounds that fast mode takes from its grid
     r = res[0.3]
-    rep.check("mu = 0.3 reaches rolling (slip speed v - omega R < 1 % of v0) within 0.3 s", r["t_roll"],
-              "a time", r["t_roll"] is not None)
+    rep.physics("mu = 0.3 reaches rolling (slip speed v - omega R < 1 % of v0) within 0.3 s", r["t_roll"],
+                "a time", r["t_roll"] is not None)
     if r["t_roll"] is not None:
-        rep.check(f"mu = 0.3: the {WINDOW} s rolling window ends before the run does", r["window_complete"], True,
-                  r["window_complete"])
+        rep.physics(f"mu = 0.3: the {WINDOW} s rolling window ends before the run does", r["window_complete"], True,
+                    r["window_complete"])
         rep.check(f"mu = 0.3: rolling speed / (2/3 v0), mean over {WINDOW} s from the onset", r["v_roll_over_exact"],
-                  f"1 +- {tol}", abs(r["v_roll_over_exact"] - 1) <= tol)
+                  f"1 +- {tol}", abs(r["v_roll_over_exact"] - 1) <= tol, tier=grid)
         rep.check(f"mu = 0.3: omega R / v, mean over the same {WINDOW} s", r["wR_over_v"], f"1 +- {tol}",
-                  abs(r["wR_over_v"] - 1) <= tol)
+                  abs(r["wR_over_v"] - 1) <= tol, tier=grid)
         # Row by row, the small hops make friction act in bursts: full mode asserts the 3 % at every row;
         # fast mode (6.8 % measured at h = 0.01) a regression bound of 10 %.
         m_tol = 0.10 if fast else 0.03
-        rep.check(f"mu = 0.3: max |omega R / v - 1| at the rows of the same {WINDOW} s" +
-                  (" (regression bound)" if fast else ""), r["wR_over_v_dev_max"], f"<= {m_tol}",
-                  r["wR_over_v_dev_max"] <= m_tol)
+        rep.check(f"mu = 0.3: max |omega R / v - 1| at the rows of the same {WINDOW} s", r["wR_over_v_dev_max"],
+                  f"<= {m_tol}", r["wR_over_v_dev_max"] <= m_tol, tier=grid)
         rep.check("mu = 0.3: max |(v + omega R / 2) / v0 - 1| while it slips (angular momentum about the contact)",
-                  r["invariant_dev_max"], f"<= {tol}", r["invariant_dev_max"] is not None and r["invariant_dev_max"] <= tol)
+                  r["invariant_dev_max"], f"<= {tol}", r["invariant_dev_max"] is not None and r["invariant_dev_max"] <= tol,
+                  tier=grid)
         # The contact law caps the ratio at mu, so this catches sticking while it should slip.
-        rep.check("mu = 0.3: tangential / normal contact impulse while it slips", r["tangential_over_normal"],
-                  "0.3 +- 2 %", r["tangential_over_normal"] is not None and abs(r["tangential_over_normal"] / 0.3 - 1) <= 0.02)
+        rep.physics("mu = 0.3: tangential / normal contact impulse while it slips", r["tangential_over_normal"],
+                    "0.3 +- 2 %",
+                    r["tangential_over_normal"] is not None and abs(r["tangential_over_normal"] / 0.3 - 1) <= 0.02)
     f0 = res[0.0]
-    rep.check("mu = 0: tangential / normal contact impulse", f0["tangential_over_normal"], "<= 1e-12",
-              f0["tangential_over_normal"] is not None and f0["tangential_over_normal"] <= 1e-12)
+    rep.physics("mu = 0: tangential / normal contact impulse", f0["tangential_over_normal"], "<= 1e-12",
+                f0["tangential_over_normal"] is not None and f0["tangential_over_normal"] <= 1e-12)
     # Without friction it must not spin: omega R stays below 1 % of v0 (rolling, it reaches 67 %); the
     # discrete normals of the disk's nodes are not exactly radial, so the normal force has a small arm.
-    rep.check("mu = 0: max |omega| R / v0 (no spin without friction)", f0["omega_abs_max"] * R / V0, "<= 0.01",
-              f0["omega_abs_max"] * R / V0 <= 0.01)
+    rep.physics("mu = 0: max |omega| R / v0 (no spin without friction)", f0["omega_abs_max"] * R / V0, "<= 0.01",
+                f0["omega_abs_max"] * R / V0 <= 0.01)
     # And it keeps its speed. The wheel hops on the slab (it is airborne between impacts at the grid
     # scale), and each landing has a horizontal part: full mode asserts 3 %; fast mode (h = 0.01, 8.5 %
     # measured) a regression bound of 10 %, not a physics target.
     v_tol = 0.10 if fast else 0.03
-    rep.check("mu = 0: max |v / v0 - 1| over 0.3 s" + (" (regression bound)" if fast else ""), f0["v_dev_max"],
-              f"<= {v_tol}", f0["v_dev_max"] <= v_tol)
+    rep.check("mu = 0: max |v / v0 - 1| over 0.3 s", f0["v_dev_max"], f"<= {v_tol}", f0["v_dev_max"] <= v_tol,
+              tier=grid)
+    if fast:  # the direction of friction, no constant: it slows the wheel and spins it up
+        rep.physics("friction slows the wheel: v at 0.3 s (m/s), mu = 0.3 (left) below mu = 0 (right)",
+                    [float(r["v"][-1]), float(f0["v"][-1])], "0 < left < right", 0 < r["v"][-1] < f0["v"][-1])
+        rep.physics("friction spins the wheel: omega R at 0.3 s with mu = 0.3 (left) above max |omega| R with mu = 0 "
+                    "(right) (m/s)", [float(r["wR"][-1]), f0["omega_abs_max"] * R], "left > right",
+                    r["wR"][-1] > f0["omega_abs_max"] * R)
     if r["t_roll"] is not None:
         t_exact = 0.01 + V0 / (3 * 0.3 * 9.81)  # with the normal force m g (t - ramp / 2): INFO only
         print(f"INFO {CASE}: h = {h}: first contact {r['t_touch']:.3f} s, rolling from {r['t_roll']:.3f} s "

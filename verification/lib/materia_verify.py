@@ -3,8 +3,9 @@
 Each case lives in verification/<case>/check.py and is run as
     /usr/bin/python3 verification/<case>/check.py [--fast] --materia PATH --results DIR
 --fast runs the short version used by `make test`; without it the full case of
-VERIFICATION.md runs (`make verify`). A case exits non-zero when a target is missed, and writes
-DIR/<case>.json (measured errors, orders, targets, pass/fail) and DIR/<case>.png (a plot).
+VERIFICATION.md runs (`make verify`). Every check has a tier (TIERS below): "physics", "regression"
+or "info". A case exits non-zero when a physics or a regression check is missed (info never fails),
+and writes DIR/<case>.json (measured errors, orders, targets, tier, pass/fail) and DIR/<case>.png.
 """
 import argparse
 import csv
@@ -91,22 +92,73 @@ def order(errors, hs):
     return list(np.log(e[:-1] / e[1:]) / np.log(h[:-1] / h[1:]))
 
 
+# The tier of a check. Physics and regression checks both fail the run when missed (CI catches a change
+# of behaviour either way); they are reported apart so that a reader sees which claims are physics.
+TIERS = {
+    "physics": "a target from physics, VERIFICATION.md or the case's reference (closed form, conservation "
+               "law, the direction of an effect): must hold",
+    "regression": "a bound measured from this code's own past output, to catch a change of behaviour: "
+                  "not a physics target",
+    "info": "printed and recorded, never fails: a known defect or a known miss of a physics target "
+            "(asserted elsewhere, or not at all), or a value shown",
+}
+
+
 class Report:
-    """Collects checks of one case; write() saves the JSON and returns the exit code."""
+    """Collects checks of one case; write() saves the JSON and returns the exit code.
+
+    check(..., tier="physics" | "regression") asserts; info(...) records a line that never fails.
+    """
 
     def __init__(self, case, args):
         self.case, self.args, self.checks, self.data = case, args, [], {}
 
-    def check(self, name, measured, target, ok):
-        self.checks.append({"name": name, "measured": measured, "target": target, "pass": bool(ok)})
-        print(f"{'PASS' if ok else 'FAIL'} {self.case}: {name}: {measured} (target {target})")
+    def check(self, name, measured, target, ok, *, tier):
+        if tier not in ("physics", "regression"):
+            raise ValueError(f"check {name!r}: tier must be 'physics' or 'regression' (use info() for 'info')")
+        self.checks.append({"name": name, "tier": tier, "measured": measured, "target": target, "pass": bool(ok)})
+        print(f"{'PASS' if ok else 'FAIL'} [{tier}] {self.case}: {name}: {measured} (target {target})")
+        return bool(ok)
+
+    def physics(self, name, measured, target, ok):
+        return self.check(name, measured, target, ok, tier="physics")
+
+    def regression(self, name, measured, target, ok):
+        return self.check(name, measured, target, ok, tier="regression")
+
+    def info(self, name, measured, target=None, holds=None, why=""):
+        """A line that never fails. target/holds: the claim it is measured against and whether it holds
+        (None: no claim); why: why it is not asserted (a known defect, a known miss, ...)."""
+        held = None if holds is None else bool(holds)
+        self.checks.append({"name": name, "tier": "info", "measured": measured, "target": target, "holds": held,
+                            "why": why, "pass": None})
+        verdict = "-" if held is None else "met" if held else "not met"
+        claim = "" if target is None else f" (against {target}: {verdict})"
+        print(f"INFO [info] {self.case}: {name}: {measured}{claim}" + (f"; {why}" if why else ""))
+
+    def counts(self):
+        """{tier: {"pass": n, "fail": n}} for the asserted tiers and {"info": n}."""
+        c = {t: {"pass": 0, "fail": 0} for t in ("physics", "regression")}
+        c["info"] = 0
+        for k in self.checks:
+            if k["tier"] == "info":
+                c["info"] += 1
+            else:
+                c[k["tier"]]["pass" if k["pass"] else "fail"] += 1
+        return c
 
     def write(self):
         mode = "fast" if self.args.fast else "full"
-        res = {"case": self.case, "mode": mode, "checks": self.checks, "data": self.data}
+        counts = self.counts()
+        res = {"case": self.case, "mode": mode, "tiers": TIERS, "counts": counts, "checks": self.checks,
+               "data": self.data}
         with open(os.path.join(self.args.results, f"{self.case}{'_fast' if self.args.fast else ''}.json"), "w") as f:
             json.dump(res, f, indent=1, default=float)
-        return 0 if all(c["pass"] for c in self.checks) and self.checks else 1
+        asserted = [c for c in self.checks if c["tier"] != "info"]
+        print(f"{self.case} ({mode}): physics {counts['physics']['pass']} pass, {counts['physics']['fail']} fail; "
+              f"regression {counts['regression']['pass']} pass, {counts['regression']['fail']} fail; "
+              f"info {counts['info']}")
+        return 0 if asserted and all(c["pass"] for c in asserted) else 1
 
     def plot_path(self):
         return os.path.join(self.args.results, f"{self.case}{'_fast' if self.args.fast else ''}.png")

@@ -6,7 +6,9 @@ stencil (gimp, cpdi, bspline2, bspline3) x transfer (flip, apic) x scheme (usl, 
 VERIFICATION.md for each: max |v_cm - exact| <= 2% of 0.063662, period 10.00 +- 0.05 s, total energy
 within 1% of 0.0625. PIC (bspline2, USL) is run to show its damping. The same matrix at 25 cells is
 recorded in the results JSON (not asserted: FLIP there sits at 2.2-4.2%, see README.md).
---fast: 25 cells, gimp and bspline2, flip and apic, USL, 5 periods, against the fast targets below.
+--fast: 25 cells, gimp and bspline2, flip and apic, USL, 5 periods: energy (1 %) and the period band of
+VERIFICATION.md (physics), the v_cm error and a tighter period band measured at 25 cells (regression),
+and the v_cm error of bspline2/FLIP falling from 25 to 50 cells (physics: one more run).
 """
 import os
 import sys
@@ -23,7 +25,7 @@ OMEGA = np.pi / (2 * L) * C
 AMP = 2 * V0 / np.pi          # 0.063662
 E0 = V0**2 * L / 4            # 0.0625
 
-# Full targets (VERIFICATION.md) and fast targets (25 cells, measured: v_cm error gimp/flip 2.18%,
+# Full targets (VERIFICATION.md) and fast regression bounds (25 cells, measured: v_cm error gimp/flip 2.18%,
 # gimp/apic 1.11%, bspline2/flip 3.40%, bspline2/apic 1.94%; period error <= 0.011 s; energy <= 0.73%).
 FULL = {"vcm": 0.02, "period": 0.05, "energy": 0.01}
 FAST = {"vcm": 0.04, "period": 0.02, "energy": 0.01}
@@ -80,24 +82,42 @@ def main():
         name = "{}cells_{}_{}_{}".format(*cfg)
         rep.data[name] = m
         series[cfg] = (t, v, et)
-        if cfg in asserted:
-            rep.check(f"{name}: max |v_cm - exact| / 0.063662", m["vcm_error"], f"<= {tg['vcm']}",
-                      m["vcm_error"] <= tg["vcm"])
-            rep.check(f"{name}: period (s)", m["period"], f"10.00 +- {tg['period']}",
-                      abs(m["period"] - 10.0) <= tg["period"])
-            rep.check(f"{name}: max |E - 0.0625| / 0.0625", m["energy_error"], f"<= {tg['energy']}",
-                      m["energy_error"] <= tg["energy"])
+        if cfg in asserted and args.fast:  # fast: the v_cm and period bounds are this code's measured values
+            rep.regression(f"{name}: max |v_cm - exact| / 0.063662", m["vcm_error"], f"<= {tg['vcm']}",
+                           m["vcm_error"] <= tg["vcm"])
+            rep.physics(f"{name}: period (s), VERIFICATION.md band", m["period"], f"10.00 +- {FULL['period']}",
+                        abs(m["period"] - 10.0) <= FULL["period"])
+            rep.regression(f"{name}: period (s)", m["period"], f"10.00 +- {tg['period']}",
+                           abs(m["period"] - 10.0) <= tg["period"])
+            rep.physics(f"{name}: max |E - 0.0625| / 0.0625", m["energy_error"], f"<= {tg['energy']}",
+                        m["energy_error"] <= tg["energy"])
+        elif cfg in asserted:
+            rep.physics(f"{name}: max |v_cm - exact| / 0.063662", m["vcm_error"], f"<= {tg['vcm']}",
+                        m["vcm_error"] <= tg["vcm"])
+            rep.physics(f"{name}: period (s)", m["period"], f"10.00 +- {tg['period']}",
+                        abs(m["period"] - 10.0) <= tg["period"])
+            rep.physics(f"{name}: max |E - 0.0625| / 0.0625", m["energy_error"], f"<= {tg['energy']}",
+                        m["energy_error"] <= tg["energy"])
         else:
             print(f"INFO v1_axial_bar: {name}: v_cm error {m['vcm_error']:.4f}, period {m['period']:.4f} s, "
                   f"energy error {m['energy_error']:.4f}")
+    if args.fast:
+        # The direction of refinement, no measured constant: one configuration again at 50 cells.
+        cfg = (50, "bspline2", "flip", "usl")
+        t, v, et = simulate(args, *cfg, tag)
+        m50 = measure(t, v, et)
+        rep.data["50cells_bspline2_flip_usl"] = m50
+        e25 = rep.data["25cells_bspline2_flip_usl"]["vcm_error"]
+        rep.physics("bspline2 FLIP USL: max |v_cm - exact| / 0.063662 falls with refinement, [25, 50 cells]",
+                    [e25, m50["vcm_error"]], "50 cells < 25 cells", m50["vcm_error"] < e25)
     # PIC damps: the amplitude of v_cm over the last period and the energy left after 5 periods.
     pic_cells = 25 if args.fast else 50
     t_pic, v_pic, e_pic = simulate(args, pic_cells, "bspline2", "pic", "usl", tag)
     pm = measure(t_pic, v_pic, e_pic)
     pm["energy_left"] = float(e_pic[-1] / E0)
     rep.data[f"{pic_cells}cells_bspline2_pic_usl"] = pm
-    rep.check(f"PIC damps ({pic_cells} cells, bspline2, USL): energy left after 5 periods / E0",
-              pm["energy_left"], "< 0.9 (damped)", pm["energy_left"] < 0.9)
+    rep.physics(f"PIC damps ({pic_cells} cells, bspline2, USL): energy left after 5 periods / E0",
+                pm["energy_left"], "< 0.9 (damped)", pm["energy_left"] < 0.9)
 
     plt = mv.plt()
     fig, ax = plt.subplots(3, 1, figsize=(9, 10), sharex=True)

@@ -3,7 +3,8 @@
 
 MUSL (the target): |v - v0 cos(2 pi t)| < 1e-2 v0 and |x - 0.5 exp[(v0/2pi) sin(2 pi t)]| < 1e-3 x0
 over 5 periods. USL (shown): its velocity amplitude decays like exp(-omega^2 dt t / 2).
---fast: the same case over 2 periods, against the fast targets written below (measured).
+--fast: the same case over 2 periods: the targets above (physics) and tighter bounds measured over 2
+periods (regression).
 """
 import os
 import sys
@@ -60,18 +61,23 @@ def main():
     t_e, v, t_x, x = simulate(args, "musl", tg["periods"], tag)
     v_err = np.max(np.abs(v - exact(t_e)[0])) / V0
     x_err = np.max(np.abs(x - exact(t_x)[1])) / X0
-    rep.check("MUSL max |v - exact| / v0", v_err, f"< {tg['v_tol']}", v_err < tg["v_tol"])
-    rep.check("MUSL max |x - exact| / x0", x_err, f"< {tg['x_tol']}", x_err < tg["x_tol"])
+    # VERIFICATION.md's bounds hold over any part of the 5 periods: physics in both modes; fast mode also
+    # keeps its tighter bounds measured over 2 periods (regression).
+    rep.physics("MUSL max |v - exact| / v0", v_err, f"< {FULL['v_tol']}", v_err < FULL["v_tol"])
+    rep.physics("MUSL max |x - exact| / x0", x_err, f"< {FULL['x_tol']}", x_err < FULL["x_tol"])
+    if args.fast:
+        rep.regression("MUSL max |v - exact| / v0", v_err, f"< {tg['v_tol']}", v_err < tg["v_tol"])
+        rep.regression("MUSL max |x - exact| / x0", x_err, f"< {tg['x_tol']}", x_err < tg["x_tol"])
 
     tu_e, vu, tu_x, xu = simulate(args, "usl", tg["periods"], tag)
     rate, ts, amps = envelope_rate(tu_e, vu)
     predicted = OMEGA**2 * DT / 2
     rel = abs(rate / predicted - 1)
-    rep.check("USL amplitude decay rate / (omega^2 dt / 2) - 1", rel, f"<= {tg['usl_rate_tol']}",
-              rel <= tg["usl_rate_tol"])
+    rep.physics("USL amplitude decay rate / (omega^2 dt / 2) - 1", rel, f"<= {tg['usl_rate_tol']}",
+                rel <= tg["usl_rate_tol"])
     rate_musl, _, amps_musl = envelope_rate(t_e, v)
-    rep.check("MUSL amplitude decay rate (1/s), far below USL's", rate_musl, f"< 0.1 * {predicted:.4g}",
-              abs(rate_musl) < 0.1 * predicted)
+    rep.physics("USL damps, MUSL does not: MUSL amplitude decay rate (1/s), far below USL's", rate_musl,
+                f"< 0.1 * {predicted:.4g}", abs(rate_musl) < 0.1 * predicted)
     rep.data.update({"usl_rate": rate, "usl_rate_predicted": predicted, "musl_rate": rate_musl,
                      "usl_amplitude_ratio_end": float(np.exp(-rate * tg["periods"])),
                      "musl_v_error": v_err, "musl_x_error": x_err, "periods": tg["periods"], "dt": DT})

@@ -7,7 +7,8 @@ displacement v0/omega1. Refinement at fixed 2 particles per cell and CFL 0.1 (FL
 Full: v0/c = 0.05, 0.1, 0.2; 25, 50, 100, 200 cells; gimp, cpdi, bspline2, bspline3 asserted against
 VERIFICATION.md (error at 50 cells <= 1%, every successive order >= 1.7); linear run and recorded
 (grid-crossing error: it inverts particles or does not converge), not asserted.
---fast: v0/c = 0.1, 25, 50, 100 cells, against the fast targets below.
+--fast: v0/c = 0.1, 25, 50, 100 cells: the error at 50 cells, the errors falling with h and the orders
+of cpgimp, cpdi and bspline3 against VERIFICATION.md (physics), measured orders (regression).
 """
 import os
 import subprocess
@@ -27,12 +28,13 @@ T1 = 4 * L / C  # 10 s
 SHAPES = ("gimp", "cpgimp", "cpdi", "bspline2", "bspline3")
 
 # Full: VERIFICATION.md. Fast (v0/c = 0.1, 25/50/100 cells), measured: e(50) = 1.20e-3 gimp, 9.16e-4 cpdi,
-# 1.55e-3 bspline2, 1.48e-3 bspline3; orders cpdi 1.99 1.99, bspline3 2.00 1.98 (asserted >= 1.9);
-# gimp 1.61 0.19 and bspline2 1.61 0.61 (recorded, not asserted: they stall, see README.md).
+# 1.55e-3 bspline2, 1.48e-3 bspline3; orders cpgimp 1.99 2.00, cpdi 1.99 1.99, bspline3 2.00 1.98 (physics:
+# >= 1.7 of VERIFICATION.md; regression: >= 1.9 for cpdi and bspline3); gimp 1.61 0.19 and bspline2 1.61
+# 0.61 (information: they stall, see README.md). Every smooth shape's error falls with h (physics).
 FULL = {"ratios": (0.05, 0.1, 0.2), "cells": (25, 50, 100, 200), "e50": 0.01, "order": 1.7,
         "order_shapes": SHAPES}
 FAST = {"ratios": (0.1,), "cells": (25, 50, 100), "e50": 0.01, "order": 1.9,
-        "order_shapes": ("cpdi", "bspline3")}
+        "order_shapes": ("cpdi", "bspline3"), "physics_order_shapes": ("cpgimp", "cpdi", "bspline3")}
 
 
 def exact_u(X, t, v0):
@@ -98,17 +100,31 @@ def main():
             key = f"{shape}_v0c{ratio}"
             rep.data[key] = {"cells": cells, "errors": errs, "orders": orders, "failures": fails}
             if shape == "linear":
-                print(f"INFO v3_bar_convergence: linear v0/c={ratio}: errors {errs} orders "
-                      f"{[round(o, 2) for o in orders]} failures {fails}")
+                rep.info(f"linear v0/c={ratio}: L2 errors at {cells} cells; orders {[round(o, 2) for o in orders]}",
+                         errs, why="cell-crossing error of the linear shape (a known defect: errors do not fall, "
+                         "particles may invert)" + (f"; failures {fails}" if fails else ""))
                 continue
-            rep.check(f"{key}: L2 error / (v0/omega1) at T1, 50 cells", errs[i50], f"<= {tg['e50']}",
-                      errs[i50] is not None and errs[i50] <= tg["e50"])
-            if shape in tg["order_shapes"]:
-                rep.check(f"{key}: orders {cells}", [round(o, 3) for o in orders], f"each >= {tg['order']}",
-                          ok_errs and min(orders) >= tg["order"])
+            rep.physics(f"{key}: L2 error / (v0/omega1) at T1, 50 cells", errs[i50], f"<= {tg['e50']}",
+                        errs[i50] is not None and errs[i50] <= tg["e50"])
+            if not args.fast:
+                rep.physics(f"{key}: orders {cells}", [round(o, 3) for o in orders], f"each >= {tg['order']}",
+                            ok_errs and min(orders) >= tg["order"])
+                continue
+            # Fast: the direction (no constant), VERIFICATION.md's order where this grid meets it, and the
+            # measured orders (regression); gimp and bspline2 stall at 2 ppc (README.md): information.
+            rep.physics(f"{key}: L2 error falls with each refinement, {cells} cells", errs, "e(25) > e(50) > e(100)",
+                        ok_errs and all(b < a for a, b in zip(errs, errs[1:])))
+            shown = [round(o, 3) for o in orders]
+            if shape in FAST["physics_order_shapes"]:
+                rep.physics(f"{key}: orders {cells} (VERIFICATION.md order)", shown, f"each >= {FULL['order']}",
+                            ok_errs and min(orders) >= FULL["order"])
             else:
-                print(f"INFO v3_bar_convergence: {key}: orders {[round(o, 3) for o in orders]} (not asserted in "
-                      f"fast mode)")
+                rep.info(f"{key}: orders {cells}", shown, f"each >= {FULL['order']}",
+                         ok_errs and min(orders) >= FULL["order"],
+                         why="known miss at 2 particles per cell (README.md); asserted in full mode")
+            if shape in tg["order_shapes"]:
+                rep.regression(f"{key}: orders {cells}", shown, f"each >= {tg['order']}",
+                               ok_errs and min(orders) >= tg["order"])
 
     plt = mv.plt()
     nr = len(tg["ratios"])

@@ -23,11 +23,12 @@ SHAPES = ["linear", "gimp", "cpgimp", "bspline2", "bspline3", "cpdi"]
 SMOOTH = ["gimp", "cpgimp", "bspline2", "bspline3", "cpdi"]
 
 # Targets. Full: VERIFICATION.md V4 (stress target for GIMP and the B-splines; CPDI is reported).
-# Fast: the coarse, short run's own targets, measured (u_top -0.99975 .. -1.00008, stress error at most
-# 1.68% (GIMP), 1.04% (CPDI), 0.70% (bspline2), 0.49% (bspline3), linear 46%) and set with some margin.
+# Fast: the coarse, short run's own bounds, measured (u_top -0.99975 .. -1.00008, stress error at most
+# 1.68% (GIMP), 1.04% (CPDI), 0.70% (bspline2), 0.49% (bspline3), linear 46%) and set with some margin:
+# regression; physics in fast mode: u_top in VERIFICATION.md's band and below 0, the mean stress < 0.
 FULL = {"utop_tol": 0.02, "stress_tol": 1.0, "stress_shapes": ["gimp", "cpgimp", "bspline2", "bspline3"]}
 FAST = {"utop_tol": 0.005, "stress_tol": 2.0, "stress_shapes": SMOOTH}
-LINEAR_SPIKE = 10.0  # linear shape functions must show the grid-crossing spikes (measured 46-47%)
+LINEAR_SPIKE = 10.0  # linear shape functions show grid-crossing spikes (measured 46-47%): information only
 
 
 def main():
@@ -55,17 +56,30 @@ def main():
     mode = "fast" if fast else "full"
     for shape in SMOOTH:
         u = res[shape]["utop"]
-        rep.check(f"{shape}: u_top ({mode})", round(u, 5), f"{UTOP} +- {tgt['utop_tol']}",
-                  abs(u - UTOP) <= tgt["utop_tol"])
+        if fast:  # the VERIFICATION.md band and the sign of gravity (physics); the measured band (regression)
+            rep.physics(f"{shape}: u_top has the sign of gravity (downward) ({mode})", round(u, 5), "< 0", u < 0)
+            rep.physics(f"{shape}: u_top, VERIFICATION.md band ({mode})", round(u, 5), f"{UTOP} +- {FULL['utop_tol']}",
+                        abs(u - UTOP) <= FULL["utop_tol"])
+            rep.regression(f"{shape}: u_top ({mode})", round(u, 5), f"{UTOP} +- {tgt['utop_tol']}",
+                           abs(u - UTOP) <= tgt["utop_tol"])
+        else:
+            rep.physics(f"{shape}: u_top ({mode})", round(u, 5), f"{UTOP} +- {tgt['utop_tol']}",
+                        abs(u - UTOP) <= tgt["utop_tol"])
     for shape in tgt["stress_shapes"]:
         e = res[shape]["max_err"]
         rep.check(f"{shape}: max |sigma_p - sigma(X_p)| / (rho0 g L) in % ({mode})", round(e, 3),
-                  f"<= {tgt['stress_tol']}", e <= tgt["stress_tol"])
+                  f"<= {tgt['stress_tol']}", e <= tgt["stress_tol"], tier="regression" if fast else "physics")
+    if fast:  # gravity compresses the whole column: the mean stress is that of the exact solution's sign
+        for shape in SMOOTH:
+            ms = float(np.mean(res[shape]["sigma"]))
+            rep.physics(f"{shape}: mean particle stress sigma_xx is compressive ({mode})", round(ms, 2), "< 0", ms < 0)
     if not fast:
         rep.data["cpdi_note"] = "CPDI is not named by the V4 stress target; reported in data only"
+    # The linear shape's grid-crossing spikes are a known defect: recorded, never asserted (a linear shape
+    # that got better must not fail the case).
     e = res["linear"]["max_err"]
-    rep.check("linear: grid-crossing stress spikes shown, max error in %", round(e, 2), f"> {LINEAR_SPIKE}",
-              e > LINEAR_SPIKE)
+    rep.info("linear: grid-crossing stress spikes, max error in %", round(e, 2), f"> {LINEAR_SPIKE} (spikes shown)",
+             e > LINEAR_SPIKE, why="a known defect of the linear shape, shown, not asserted")
 
     p = mv.plt()
     fig, ax = p.subplots(1, 2, figsize=(12, 4.5))

@@ -25,7 +25,8 @@ T_END = 2.0 / C
 PHI = (0.0, math.pi)
 AMP_TOKEN = "1.0e-4"  # the amplitude literal of scene.toml
 
-# (A, shapes, cells per side, targets). Full: VERIFICATION.md V5. Fast: the coarse runs' own targets,
+# (A, shapes, cells per side, targets). Full: VERIFICATION.md V5. Fast: VERIFICATION.md's order for each
+# amplitude (physics) and the coarse runs' own bounds (regression),
 # measured (A = 1e-4, N = 8, 16, 32: orders 2.02-2.07, errors at N = 32 of 1.25e-2 (bspline2) and
 # 6.1e-3 (GIMP, CPDI); A = 0.05, N = 8, 16: orders 2.03 (GIMP), 2.05 (CPDI), errors at N = 16 of
 # 3.60e-2 and 3.74e-2), set with some margin.
@@ -81,13 +82,18 @@ def main():
             series.append((A, shape, study["N"], errs))
             rep.data[f"A={A:g} {shape}"] = {"N": study["N"], "error": errs, "orders": orders}
             print(f"A = {A:g} {shape}: errors {['%.4e' % e for e in errs]} orders {['%.3f' % o for o in orders]}")
-            rep.check(f"A={A:g} {shape}: min order N={study['N'][0]}..{study['N'][-1]} ({mode})",
-                      round(min(orders), 3), f">= {study['order']}", min(orders) >= study["order"])
+            span = f"N={study['N'][0]}..{study['N'][-1]}"
+            if fast:  # VERIFICATION.md's order for this amplitude (physics), the measured one (regression)
+                phys = next(f["order"] for f in FULL if f["A"] == A)
+                rep.physics(f"A={A:g} {shape}: min order {span}, VERIFICATION.md order ({mode})",
+                            round(min(orders), 3), f">= {phys}", min(orders) >= phys)
+            rep.check(f"A={A:g} {shape}: min order {span} ({mode})", round(min(orders), 3), f">= {study['order']}",
+                      min(orders) >= study["order"], tier="regression" if fast else "physics")
             if "err_at" in study:
                 lim = study["err"][shape] if isinstance(study["err"], dict) else study["err"]
                 e = errs[study["N"].index(study["err_at"])]
                 rep.check(f"A={A:g} {shape}: error at N={study['err_at']} ({mode})", float("%.4e" % e),
-                          f"<= {lim}", e <= lim)
+                          f"<= {lim}", e <= lim, tier="regression" if fast else "physics")
 
     p = mv.plt()
     fig, ax = p.subplots(figsize=(6.5, 5))

@@ -27,7 +27,8 @@ D_PEAK = 2 * np.sin(0.5)
 WIDTH = 3.0
 
 FULL = {"cells": [32, 64, 128], "times": [0.5, 1.0], "ppc": 6, "target": 2e-2, "order": 1.5}
-# Fast-mode targets, measured (README.md): bspline2 e64 = 3.02e-2, order 1.76; cpdi e64 = 1.33e-2, order 2.04.
+# Fast mode, measured (README.md): bspline2 e64 = 3.02e-2, order 1.76; cpdi e64 = 1.33e-2, order 2.04. The e64
+# bounds are regression bounds; the order target is VERIFICATION.md's (physics).
 FAST = {"cells": [32, 64], "times": [0.25], "ppc": {"bspline2": 4, "cpdi": 6},
         "target": {"bspline2": 3.5e-2, "cpdi": 1.6e-2}, "order": 1.5}
 SHAPES = ["bspline2", "cpdi"]
@@ -68,7 +69,7 @@ def check_body_force(rep):
         b_scene = np.array([eval(e.replace("^", "**"), dict(env, X=X, Y=Y, t=t)) for e in bf])
         b_fd = body_force_fd(X, Y, t)
         worst = max(worst, np.linalg.norm(b_scene - b_fd) / max(1.0, np.linalg.norm(b_fd)))
-    rep.check("scene body force vs finite-difference momentum balance (relative)", worst, "<= 1e-5", worst <= 1e-5)
+    rep.physics("scene body force vs finite-difference momentum balance (relative)", worst, "<= 1e-5", worst <= 1e-5)
 
 
 def position_error(out, t):
@@ -116,13 +117,13 @@ def main():
             rep.data[f"{shape}_t{t}_errors"] = dict(zip(map(str, cfg["cells"]), es))
             e64 = errors[(shape, n_ref, t)]
             rep.check(f"{shape} t = {t}: position L2 error / d_peak at {n_ref} cells", e64, f"<= {target:g}",
-                      e64 <= target)
+                      e64 <= target, tier="regression" if args.fast else "physics")  # fast: measured bound
             with np.errstate(all="ignore"):
                 orders = mv.order(es, [WIDTH / n for n in cfg["cells"]]) if all(np.isfinite(es)) else [float("nan")]
             rep.data[f"{shape}_t{t}_orders"] = orders
             o = min(orders)
-            rep.check(f"{shape} t = {t}: observed order {cfg['cells']} (min over refinements)", o,
-                      f">= {cfg['order']}", np.isfinite(o) and o >= cfg["order"])
+            rep.physics(f"{shape} t = {t}: observed order {cfg['cells']} (min over refinements)", o,
+                        f">= {cfg['order']}", np.isfinite(o) and o >= cfg["order"])
 
     plt = mv.plt()
     fig, ax = plt.subplots(figsize=(6.5, 4.5))

@@ -74,19 +74,22 @@ def main():
     rep.data = {"cell_size": h, "ke0_exact": KE0_EXACT, "t_contact_exact": T_CONTACT,
                 **{k: {kk: vv for kk, vv in r.items() if kk != "series"} for k, r in res.items()}}
     r = res[PRIMARY[0]]
-    rep.check("KE0 (J/m) vs 2.5133 (seeded disk area)", r["ke0"], f"within {ke0_tol:.1%}",
-              abs(r["ke0"] / KE0_EXACT - 1) <= ke0_tol)
-    rep.check("max |total momentum| (kg m/s per m)", r["momentum_max"], f"<= {P_TOL_REL:g} x {P_DISK:.3f}",
-              r["momentum_max"] <= P_TOL_REL * P_DISK)
-    rep.check("MUSL+FLIP max |E(t)/KE0 - 1| to t = 3.5 s", r["energy_dev_max"], f"<= {ENERGY_TOL}",
-              r["energy_dev_max"] <= ENERGY_TOL)
+    rep.physics("KE0 (J/m) vs 2.5133 (seeded disk area)", r["ke0"], f"within {ke0_tol:.1%}",
+                abs(r["ke0"] / KE0_EXACT - 1) <= ke0_tol)
+    rep.physics("max |total momentum| (kg m/s per m)", r["momentum_max"], f"<= {P_TOL_REL:g} x {P_DISK:.3f}",
+                r["momentum_max"] <= P_TOL_REL * P_DISK)
+    rep.physics("MUSL+FLIP max |E(t)/KE0 - 1| to t = 3.5 s", r["energy_dev_max"], f"<= {ENERGY_TOL}",
+                r["energy_dev_max"] <= ENERGY_TOL)
     along = (r["disk1_velocity_end"][0] + r["disk1_velocity_end"][1]) / np.sqrt(2)
-    rep.check("disk 1 rebounds: its mean velocity along (1,1)/sqrt2 at t = 3.5 s (m/s)", along, "< 0", along < 0)
-    rep.check("disks separate: smallest particle gap at t = 3.5 s (m)", r["gap_end"], f"> 2 h = {2 * h}",
-              r["gap_end"] > 2 * h)
+    rep.physics("disk 1 rebounds: its mean velocity along (1,1)/sqrt2 at t = 3.5 s (m/s)", along, "< 0", along < 0)
+    rep.physics("disks separate: smallest particle gap at t = 3.5 s (m)", r["gap_end"], f"> 2 h = {2 * h}",
+                r["gap_end"] > 2 * h)
     for name, _ in INFO:
-        print(f"INFO v7_two_disks: {name}: max |E/KE0 - 1| = {res[name]['energy_dev_max']:.4f}, "
-              f"max |P| = {res[name]['momentum_max']:.2e}, gap at 3.5 s = {res[name]['gap_end']:.3f} m")
+        q = res[name]
+        rep.info(f"{name}: max |E/KE0 - 1| to t = 3.5 s", q["energy_dev_max"], f"<= {ENERGY_TOL}",
+                 q["energy_dev_max"] <= ENERGY_TOL, why="the target is for FLIP (flip_ratio 1); these transfers "
+                 f"dissipate at the impact (first order in h); max |P| = {q['momentum_max']:.2e}, gap at 3.5 s = "
+                 f"{q['gap_end']:.3f} m")
 
     plt = mv.plt()
     fig, ax = plt.subplots(1, 2, figsize=(12, 4.5))

@@ -38,11 +38,11 @@ def main():
         rep.data[transfer] = {"L0": L[0], "max_rel_dev": dev.max(), "final_rel_change": L[-1] / L[0] - 1,
                               "ke0": e["kinetic_energy"][0], "ke_end": e["kinetic_energy"][-1]}
         if transfer in ("apic", "mls"):
-            rep.check(f"{transfer}: max |L(t)/L(0) - 1| over {TURNS} turns", float(dev.max()),
-                      f"<= {TOL_CONSERVED:g}", dev.max() <= TOL_CONSERVED)
-        else:
-            rep.check(f"pic loses L: |L(end)/L(0) - 1| after {TURNS} turns", float(dev[-1]),
-                      f">= {PIC_LOSS_MIN:g} (shown, not conserved)", dev[-1] >= PIC_LOSS_MIN)
+            rep.physics(f"{transfer}: max |L(t)/L(0) - 1| over {TURNS} turns", float(dev.max()),
+                        f"<= {TOL_CONSERVED:g}", dev.max() <= TOL_CONSERVED)
+        else:  # a property of PIC's transfer (it filters the spin), and the control that the measure sees a loss
+            rep.physics(f"pic loses L: |L(end)/L(0) - 1| after {TURNS} turns", float(dev[-1]),
+                        f">= {PIC_LOSS_MIN:g} (shown, not conserved)", dev[-1] >= PIC_LOSS_MIN)
     # L(0) against the exact I omega of the seeded particles is not a target (seeding), but recorded.
     rep.data["L_exact_disk"] = 0.5 * 1000.0 * np.pi * 0.2**4 * 2.0
     plt = mv.plt()

@@ -242,43 +242,46 @@ def main():
     p0_exact = M_BLOCK * (V_MOVING[0] + V_MOVING[1])
     mom_dev = float(np.abs(p - p[0]).max() / p0_exact)
 
-    rep.check(f"FLIP h = {h * 1e3:g} mm: max |E(t)/KE0 - 1|, E = kinetic + strain + dissipated",
-              m["balance_dev"], f"<= {tol['balance']}", m["balance_dev"] <= tol["balance"])
-    rep.check("plastic work W_p(20 us) / KE0 (the dominant sink)", m["wp_end_rel"], f">= {tol['wp_min']}",
-              m["wp_end_rel"] >= tol["wp_min"])
-    rep.check("plastic work = mechanical energy lost: max |KE0 - KE - SE - W_p| / KE0, plastic vs elastic run",
-              m["residual_max"], f"<= elastic {el['residual_max']:.4f} + {tol['balance_vs_elastic']}",
-              m["residual_max"] <= el["residual_max"] + tol["balance_vs_elastic"])
-    rep.check("W_p vs sum V0 (sigma_y eps_p + H eps_p^2 / 2) from plastic_strain: max |ratio - 1| over frames",
-              fr["reconstruct_dev"], f"<= {tol['reconstruct']}", fr["reconstruct_dev"] <= tol["reconstruct"])
-    rep.check("yield surface: max over particles and frames of q / (sigma_y + H eps_p) - 1", fr["yield_excess"],
-              f"<= {tol['yield_surface']:g} (and >= -1e-9: a particle on it)",
-              -1e-9 <= fr["yield_excess"] <= tol["yield_surface"])
-    rep.check("W_p never decreases: min step of dissipated_energy (J)", m["dwp_min"], ">= -1e-12 KE0",
-              m["dwp_min"] >= -1e-12 * KE0_EXACT)
+    rep.physics(f"FLIP h = {h * 1e3:g} mm: max |E(t)/KE0 - 1|, E = kinetic + strain + dissipated",
+                m["balance_dev"], f"<= {tol['balance']}", m["balance_dev"] <= tol["balance"])
+    rep.physics("plastic work W_p(20 us) / KE0 (the dominant sink)", m["wp_end_rel"], f">= {tol['wp_min']}",
+                m["wp_end_rel"] >= tol["wp_min"])
+    rep.physics("plastic work = mechanical energy lost: max |KE0 - KE - SE - W_p| / KE0, plastic vs elastic run",
+                m["residual_max"], f"<= elastic {el['residual_max']:.4f} + {tol['balance_vs_elastic']}",
+                m["residual_max"] <= el["residual_max"] + tol["balance_vs_elastic"])
+    rep.physics("W_p vs sum V0 (sigma_y eps_p + H eps_p^2 / 2) from plastic_strain: max |ratio - 1| over frames",
+                fr["reconstruct_dev"], f"<= {tol['reconstruct']}", fr["reconstruct_dev"] <= tol["reconstruct"])
+    rep.physics("yield surface: max over particles and frames of q / (sigma_y + H eps_p) - 1", fr["yield_excess"],
+                f"<= {tol['yield_surface']:g} (and >= -1e-9: a particle on it)",
+                -1e-9 <= fr["yield_excess"] <= tol["yield_surface"])
+    rep.physics("W_p never decreases: min step of dissipated_energy (J)", m["dwp_min"], ">= -1e-12 KE0",
+                m["dwp_min"] >= -1e-12 * KE0_EXACT)
     front_max = C_L * T_EARLY + tol["stencil_cells"] * h
-    rep.check("t = 1 us: farthest plastic particle from the impact plane (m)", fr.get("early_front", -1.0),
-              f"in (0, c_L t + 1.5 h = {front_max:.4g}]", 0 < fr.get("early_front", -1.0) <= front_max)
-    rep.check("t = 1 us: fraction of the particles within h of the impact plane that yielded",
-              fr.get("early_near_plane_yielded", 0.0), "= 1", fr.get("early_near_plane_yielded", 0.0) == 1.0)
+    rep.physics("t = 1 us: farthest plastic particle from the impact plane (m)", fr.get("early_front", -1.0),
+                f"in (0, c_L t + 1.5 h = {front_max:.4g}]", 0 < fr.get("early_front", -1.0) <= front_max)
+    rep.physics("t = 1 us: fraction of the particles within h of the impact plane that yielded",
+                fr.get("early_near_plane_yielded", 0.0), "= 1", fr.get("early_near_plane_yielded", 0.0) == 1.0)
     el_ep = float(np.abs(el_f["plastic_strain"]).max())
     el_d = float(np.abs(el["series"]["dissipated_energy"]).max())
-    rep.check("elastic run (yield_stress = 1e30): max dissipated energy (J), max plastic_strain", [el_d, el_ep],
-              "both exactly 0", el_d == 0.0 and el_ep == 0.0)
-    rep.check("elastic run: max |E(t)/KE0 - 1| (the numerical error with no plasticity)", el["balance_dev"],
-              f"<= {tol['balance']}", el["balance_dev"] <= tol["balance"])
-    rep.check(f"moving frame ({V_MOVING[0]:g} / {V_MOVING[1]:g} m/s): max |P(t) - P0| / P0 (P0 = {p0_exact:.4f})",
-              mom_dev, f"<= {tol['momentum']:g}", mom_dev <= tol["momentum"])
+    rep.physics("elastic run (yield_stress = 1e30): max dissipated energy (J), max plastic_strain", [el_d, el_ep],
+                "both exactly 0", el_d == 0.0 and el_ep == 0.0)
+    rep.physics("elastic run: max |E(t)/KE0 - 1| (the numerical error with no plasticity)", el["balance_dev"],
+                f"<= {tol['balance']}", el["balance_dev"] <= tol["balance"])
+    if args.fast:  # the direction, no constant: plasticity takes mechanical energy out, elasticity gives it back
+        rep.physics("plasticity dissipates: (KE + SE)(20 us) / KE0, plastic run below the elastic run",
+                    [m["mech_end_rel"], el["mech_end_rel"]], "left < right", m["mech_end_rel"] < el["mech_end_rel"])
+    rep.physics(f"moving frame ({V_MOVING[0]:g} / {V_MOVING[1]:g} m/s): max |P(t) - P0| / P0 (P0 = {p0_exact:.4f})",
+                mom_dev, f"<= {tol['momentum']:g}", mom_dev <= tol["momentum"])
     gal = ratio(mov["wp_end"], m["wp_end"]) - 1
-    rep.check("moving frame: W_p(20 us) / W_p(symmetric) - 1", gal, f"within {tol['galilean']}",
-              abs(gal) <= tol["galilean"])
-    rep.check("moving frame: max |E(t) - E(0)| / KE0 of the relative motion", mov["balance_dev"],
-              f"<= {tol['balance']}", mov["balance_dev"] <= tol["balance"])
+    rep.physics("moving frame: W_p(20 us) / W_p(symmetric) - 1", gal, f"within {tol['galilean']}",
+                abs(gal) <= tol["galilean"])
+    rep.physics("moving frame: max |E(t) - E(0)| / KE0 of the relative motion", mov["balance_dev"],
+                f"<= {tol['balance']}", mov["balance_dev"] <= tol["balance"])
     gnr = ratio(gn["wp_end"], m["wp_end"]) - 1
-    rep.check("Green-Naghdi rate: W_p / W_p(Jaumann) - 1", gnr, f"within {tol['gn']}", abs(gnr) <= tol["gn"])
-    rep.check("Green-Naghdi rate: max |E/KE0 - 1|; q / Y - 1 at the last frame", [gn["balance_dev"], gn_yield],
-              f"<= {tol['balance']}; <= {tol['yield_surface']:g}",
-              gn["balance_dev"] <= tol["balance"] and gn_yield <= tol["yield_surface"])
+    rep.physics("Green-Naghdi rate: W_p / W_p(Jaumann) - 1", gnr, f"within {tol['gn']}", abs(gnr) <= tol["gn"])
+    rep.physics("Green-Naghdi rate: max |E/KE0 - 1|; q / Y - 1 at the last frame", [gn["balance_dev"], gn_yield],
+                f"<= {tol['balance']}; <= {tol['yield_surface']:g}",
+                gn["balance_dev"] <= tol["balance"] and gn_yield <= tol["yield_surface"])
 
     # Refinement at 2 x 2 x 2 particles per cell: APIC + USL (asserted), FLIP + MUSL (shown).
     ref_rows = []
@@ -296,18 +299,18 @@ def main():
     hs = [r["h"] for r in ref_rows]
     ke0s = [m["ke0"], el["ke0"], gn["ke0"]] + [r["apic_ke0"] for r in ref_rows] + [r["flip_ke0"] for r in ref_rows]
     ke0_dev = float(max(abs(k / KE0_EXACT - 1) for k in ke0s))
-    rep.check(f"KE0 of every symmetric run vs 2 x 1/2 rho L W^2 v^2 = {KE0_EXACT:.3f} J: max |KE0/exact - 1|", ke0_dev,
-              f"<= {tol['ke0_rel']:g}", ke0_dev <= tol["ke0_rel"])
+    rep.physics(f"KE0 of every symmetric run vs 2 x 1/2 rho L W^2 v^2 = {KE0_EXACT:.3f} J: max |KE0/exact - 1|", ke0_dev,
+                f"<= {tol['ke0_rel']:g}", ke0_dev <= tol["ke0_rel"])
     mov_ke0 = 0.5 * M_BLOCK * (V_MOVING[0] ** 2 + V_MOVING[1] ** 2)
-    rep.check(f"moving frame: KE0 vs {mov_ke0:.3f} J, P0 vs {p0_exact:.5f} kg m/s: max relative deviation",
-              max(abs(mov["ke0"] / mov_ke0 - 1), abs(p[0] / p0_exact - 1)), f"<= {tol['ke0_rel']:g}",
-              max(abs(mov["ke0"] / mov_ke0 - 1), abs(p[0] / p0_exact - 1)) <= tol["ke0_rel"])
+    rep.physics(f"moving frame: KE0 vs {mov_ke0:.3f} J, P0 vs {p0_exact:.5f} kg m/s: max relative deviation",
+                max(abs(mov["ke0"] / mov_ke0 - 1), abs(p[0] / p0_exact - 1)), f"<= {tol['ke0_rel']:g}",
+                max(abs(mov["ke0"] / mov_ke0 - 1), abs(p[0] / p0_exact - 1)) <= tol["ke0_rel"])
     orders = mv.order([r["apic_loss"] for r in ref_rows], hs)
-    rep.check("APIC + USL: energy lost by 20 us at h = " + ", ".join(f"{x * 1e3:.3g}" for x in hs) + " mm",
-              [r["apic_loss"] for r in ref_rows], "falls with h (orders below)",
-              all(b < a for a, b in zip([r["apic_loss"] for r in ref_rows], [r["apic_loss"] for r in ref_rows][1:])))
-    rep.check("APIC + USL: observed order of the energy loss", orders, f">= {tol['apic_order_min']}",
-              all(o >= tol["apic_order_min"] for o in orders))
+    rep.physics("APIC + USL: energy lost by 20 us at h = " + ", ".join(f"{x * 1e3:.3g}" for x in hs) + " mm",
+                [r["apic_loss"] for r in ref_rows], "falls with h (orders below)",
+                all(b < a for a, b in zip([r["apic_loss"] for r in ref_rows], [r["apic_loss"] for r in ref_rows][1:])))
+    rep.physics("APIC + USL: observed order of the energy loss", orders, f">= {tol['apic_order_min']}",
+                all(o >= tol["apic_order_min"] for o in orders))
     for r in ref_rows:
         print(f"INFO {CASE}: h = {r['h'] * 1e3:.3g} mm: FLIP max |E/KE0 - 1| = {r['flip_balance_dev']:.4f} "
               f"(end {r['flip_balance_end']:+.4f}), W_p/KE0 = {r['flip_wp']:.4f}; APIC loss {r['apic_loss']:.4f}, "
@@ -324,17 +327,17 @@ def main():
     for c in cols:
         hh = f"column h = {c['h'] * 1e3:g} mm"
         d2 = c["sigma2"] / tw["P2"] - 1
-        rep.check(f"{hh}: sigma_xx behind the plastic wave / 1D {tw['P2'] / 1e6:.1f} MPa - 1", d2,
-                  f"within {tol['col_sigma2']}", abs(d2) <= tol["col_sigma2"])
+        rep.physics(f"{hh}: sigma_xx behind the plastic wave / 1D {tw['P2'] / 1e6:.1f} MPa - 1", d2,
+                    f"within {tol['col_sigma2']}", abs(d2) <= tol["col_sigma2"])
         d1 = c["sigma_prec"] / tw["P_hel"] - 1
-        rep.check(f"{hh}: sigma_xx in the precursor / HEL {tw['P_hel'] / 1e6:.1f} MPa - 1", d1,
-                  f"within {tol['col_sigma_hel']}", abs(d1) <= tol["col_sigma_hel"])
+        rep.physics(f"{hh}: sigma_xx in the precursor / HEL {tw['P_hel'] / 1e6:.1f} MPa - 1", d1,
+                    f"within {tol['col_sigma_hel']}", abs(d1) <= tol["col_sigma_hel"])
         du = c["u_prec"] / tw["u1"] - 1
-        rep.check(f"{hh}: precursor velocity jump / 1D {tw['u1']:.2f} m/s - 1", du, f"within {tol['col_u1']}",
-                  abs(du) <= tol["col_u1"])
+        rep.physics(f"{hh}: precursor velocity jump / 1D {tw['u1']:.2f} m/s - 1", du, f"within {tol['col_u1']}",
+                    abs(du) <= tol["col_u1"])
         dr = c["rate_rel"] - 1
-        rep.check(f"{hh}: dW_p/dt (4-10 us) / (2 A U2 w_p = {tw['rate_per_area']:.4g} W/m^2) - 1", dr,
-                  f"within {tol['col_rate']}", abs(dr) <= tol["col_rate"])
+        rep.physics(f"{hh}: dW_p/dt (4-10 us) / (2 A U2 w_p = {tw['rate_per_area']:.4g} W/m^2) - 1", dr,
+                    f"within {tol['col_rate']}", abs(dr) <= tol["col_rate"])
 
     rep.data = {
         "cell_size": h, "ke0_exact": KE0_EXACT, "c_L": C_L,

@@ -280,7 +280,7 @@ int check_dimension(const scene::Scene& sc) {
   }
   if (sim->contact.multi_field()) {
     std::printf("  contact:          %zu velocity fields (by %s), friction %g by default\n", sim->fields.size(),
-                sc.contact.fields == contact::FieldsBy::body ? "body" : "material", sc.contact.friction);
+                name_of(contact::fields_choices, sc.contact.fields).data(), sc.contact.friction);
     for (const auto& rb : sim->rigid_bodies)
       std::printf("    rigid %-10s %s, mass %.6g kg%s\n", rb.name.c_str(), rb.free ? "free" : "prescribed", rb.mass,
                   D == 2 ? " per m" : "");

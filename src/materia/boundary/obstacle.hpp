@@ -16,6 +16,7 @@
 #include "materia/boundary/signed_distance.hpp"
 #include "materia/core/error.hpp"
 #include "materia/grid/grid.hpp"
+#include "materia/parallel/exec.hpp"
 #include "materia/particles/particle_set.hpp"
 
 namespace materia::boundary {
@@ -87,8 +88,7 @@ inline Collision collide_grid(const Obstacle& ob, grid::Grid<3>& g, std::vector<
   constexpr Index npb = grid::Grid<3>::nodes_per_block;
   const auto nb = static_cast<std::ptrdiff_t>(g.active.size());
   std::vector<Collision> part(g.active.size());
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t b = 0; b < nb; ++b)
+  parallel::for_each(nb, [&](std::ptrdiff_t b) {
     for (Index k = b * npb; k < (b + 1) * npb; ++k) {
       const auto i = static_cast<std::size_t>(k);
       if (!(g.mass[i] > 0)) continue;
@@ -104,6 +104,7 @@ inline Collision collide_grid(const Obstacle& ob, grid::Grid<3>& g, std::vector<
       c.nodes += dot(j, j) > 0;
       velocity[i] = v;
     }
+  });
   Collision total;
   for (const Collision& c : part) {
     total.removed += c.removed;
@@ -162,17 +163,17 @@ inline long push_out(Obstacle& ob, particles::ParticleSet<3>& p, std::size_t i0,
   const std::size_t chunks = (i1 - i0 + chunk - 1) / chunk;
   std::vector<Real> energy(chunks, 0);
   std::vector<long> moved(chunks, 0);
-  std::size_t deep = static_cast<std::size_t>(-1);
   const auto nc = static_cast<std::ptrdiff_t>(chunks);
-#pragma omp parallel for schedule(dynamic, 1) reduction(min : deep)
-  for (std::ptrdiff_t c = 0; c < nc; ++c) {
+  const std::size_t deep = parallel::min_over_balanced(nc, 1, static_cast<std::size_t>(-1), [&](std::ptrdiff_t c) {
+    std::size_t deep = static_cast<std::size_t>(-1);
     const auto q = static_cast<std::size_t>(c);
     for (std::size_t i = i0 + q * chunk; i < std::min(i1, i0 + (q + 1) * chunk); ++i) {
       Vec<3> grad;
       Real d = ob.phi(p.position[i], &grad);
       if (!detail::push_out_particle(ob, p, i, margin, d, grad, moved[q], energy[q])) deep = std::min(deep, i);
     }
-  }
+    return deep;
+  });
   if (deep != static_cast<std::size_t>(-1)) detail::throw_too_deep(ob, p, deep);
   long total = 0;
   for (std::size_t q = 0; q < chunks; ++q) {

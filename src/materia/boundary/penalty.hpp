@@ -27,6 +27,7 @@
 #include "materia/core/coulomb.hpp"
 
 #include "materia/boundary/obstacle.hpp"
+#include "materia/parallel/exec.hpp"
 #include "materia/shape/weights.hpp"
 #include "materia/transfer/p2g.hpp"
 
@@ -46,10 +47,9 @@ inline long find_penalty_contacts(const Obstacle& ob, particles::ParticleSet<3>&
   std::vector<std::vector<PenaltyContact>> part(chunks);
   std::vector<long> pushed(chunks, 0);
   const Real margin = detail::push_out_margin(ob);
-  std::size_t deep = static_cast<std::size_t>(-1);
   const auto nc = static_cast<std::ptrdiff_t>(chunks);
-#pragma omp parallel for schedule(dynamic, 1) reduction(min : deep)
-  for (std::ptrdiff_t c = 0; c < nc; ++c) {
+  const std::size_t deep = parallel::min_over_balanced(nc, 1, static_cast<std::size_t>(-1), [&](std::ptrdiff_t c) {
+    std::size_t deep = static_cast<std::size_t>(-1);
     const auto q = static_cast<std::size_t>(c);
     Real unbooked = 0;  // the push-out's kinetic-energy loss (see above)
     for (std::size_t i = i0 + q * chunk; i < std::min(i1, i0 + (q + 1) * chunk); ++i) {
@@ -69,7 +69,8 @@ inline long find_penalty_contacts(const Obstacle& ob, particles::ParticleSet<3>&
       part[q].push_back(PenaltyContact{p.position[i], transfer::particle_domain<3, S>(p, i), p.mass[i], delta,
                                        c0 * c0 / (size * size), n});
     }
-  }
+    return deep;
+  });
   if (deep != static_cast<std::size_t>(-1)) detail::throw_too_deep(ob, p, deep);
   found.clear();
   long total = 0;

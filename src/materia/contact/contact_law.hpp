@@ -1,11 +1,13 @@
 // Settings of multi-velocity-field contact and the contact law at one node, for one field against
 // the centre of mass (Bardenhagen et al. 2000, 2001; Nairn 2013).
 #pragma once
+#include <array>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
 #include "materia/core/coulomb.hpp"
+#include "materia/core/names.hpp"
 
 #include "materia/core/vec.hpp"
 
@@ -34,6 +36,27 @@ enum class Detection {
   logistic,      ///< and the separation of the particle clouds along the logistic-regression normal
                  ///< (their deformed extents included) < 0 (Nairn et al. 2020)
 };
+
+/// Names ([contact] fields, normal, detection), one table per choice (core/names.hpp).
+inline constexpr std::array<Named<FieldsBy>, 3> fields_choices = {{
+    {FieldsBy::single, "single", "one velocity field: bodies stick where they meet"},
+    {FieldsBy::body, "body", "a velocity field per body"},
+    {FieldsBy::material, "material", "a velocity field per material"},
+}};
+inline constexpr std::array<Named<NormalKind>, 4> normal_choices = {{
+    {NormalKind::mass_gradient, "mass_gradient", "mass gradient of each field (Bardenhagen et al. 2000)"},
+    {NormalKind::volume_gradient, "volume_gradient", "volume gradient of each field"},
+    {NormalKind::average, "average", "opposite normals from the volume gradients of the pair"},
+    {NormalKind::logistic, "logistic", "logistic-regression plane between the particle clouds (Nairn et al. 2020)"},
+}};
+inline constexpr std::array<Named<Detection>, 6> detection_choices = {{
+    {Detection::nodes, "nodes", "shared node and approach only (Bardenhagen et al. 2000)"},
+    {Detection::distance, "distance", "and the linear-cutoff gap < 0 (Nairn 2013)"},
+    {Detection::extrapolated, "extrapolated", "and the extrapolated-edge gap < 0 (Hammerquist & Nairn 2018)"},
+    {Detection::penalty, "penalty", "correction scaled by the penalty function of the gap (Ma et al. 2014)"},
+    {Detection::smoothing, "smoothing", "correction scaled by the smoothing function of the gap (Gao et al. 2022)"},
+    {Detection::logistic, "logistic", "and the separation along the logistic-regression normal < 0 (Nairn et al. 2020)"},
+}};
 
 /// Friction coefficient meaning stick (no relative tangential motion while in contact).
 inline constexpr Real stick = std::numeric_limits<Real>::infinity();

@@ -22,6 +22,7 @@
 #include "materia/contact/contact_law.hpp"
 #include "materia/contact/shared_blocks.hpp"
 #include "materia/grid/velocity_field.hpp"
+#include "materia/parallel/exec.hpp"
 #include "materia/particles/particle_set.hpp"
 #include "materia/transfer/p2g.hpp"
 
@@ -223,8 +224,7 @@ void fit_logistic(const particles::ParticleSet<D>& p, const std::vector<grid::Ve
       node_x[static_cast<std::size_t>(id)] = g0.geometry.node_position(ijk);
     }
   }
-#pragma omp parallel for schedule(dynamic, 8)
-  for (std::ptrdiff_t id = 0; id < nn; ++id) {
+  parallel::for_each_balanced(nn, 8, [&](std::ptrdiff_t id) {
     const auto& members = cloud[static_cast<std::size_t>(id)];
     std::vector<int> of(members.size());
     bool field_seen[64] = {};
@@ -276,7 +276,7 @@ void fit_logistic(const particles::ParticleSet<D>& p, const std::vector<grid::Ve
       fit.gap = h * (d_b - d_a);
       fit.valid = std::isfinite(fit.gap);
     }
-  }
+  });
 }
 
 }  // namespace materia::contact

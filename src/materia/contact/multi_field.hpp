@@ -12,6 +12,7 @@
 #include "materia/contact/rigid_body.hpp"
 #include "materia/contact/surface.hpp"
 #include "materia/grid/velocity_field.hpp"
+#include "materia/parallel/exec.hpp"
 
 namespace materia::contact {
 
@@ -47,8 +48,7 @@ ContactResult<D> apply_contact(std::vector<grid::VelocityField<D>>& fields, cons
   const auto nb = static_cast<std::ptrdiff_t>(shared.keys.size());
   const Real h = fields.front().grid.geometry.cell_size;
   std::vector<ContactResult<D>> part(shared.keys.size());
-#pragma omp parallel for schedule(dynamic, 4)
-  for (std::ptrdiff_t q = 0; q < nb; ++q) {
+  parallel::for_each_balanced(nb, 4, [&](std::ptrdiff_t q) {
     ContactResult<D>& res = part[static_cast<std::size_t>(q)];
     const std::int32_t* slot = shared.slots.data() + static_cast<std::size_t>(q) * nf;
     for (int l = 0; l < npb; ++l) {
@@ -173,7 +173,7 @@ ContactResult<D> apply_contact(std::vector<grid::VelocityField<D>>& fields, cons
         }
       }
     }
-  }
+  });
   // Sum the block partials in block order: the totals do not depend on the thread count.
   ContactResult<D> total;
   total.pair.resize(nf * nf);

@@ -27,7 +27,7 @@ template <int D, class S, bool Stress>
 void deposit_surface_kernel(const particles::ParticleSet<D>& p, const grid::VelocityField<D>& f, NormalKind normal,
                             Surface<D>& s) {
   using transfer::LocalGrid;
-  using V = transfer::Lanes<transfer::lane_count(2 * D + (Stress ? D * D : 0))>;
+  using V = Lanes<lane_count(2 * D + (Stress ? D * D : 0))>;
   const auto& g = f.grid;
   const auto n = static_cast<std::size_t>(g.size());
   s.gradient.assign(n, Vec<D>{});

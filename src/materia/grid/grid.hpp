@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "materia/grid/grid_geometry.hpp"
+#include "materia/parallel/exec.hpp"
 
 namespace materia::grid {
 
@@ -76,12 +77,11 @@ struct Grid {
     for (auto* f : {&mass}) f->resize(n);
     for (auto* f : {&momentum, &force, &external_force, &velocity, &velocity_new}) f->resize(n);
     const auto nn = static_cast<std::ptrdiff_t>(n);
-#pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t k = 0; k < nn; ++k) {
+    parallel::for_each(nn, [&](std::ptrdiff_t k) {
       const auto i = static_cast<std::size_t>(k);
       mass[i] = 0;
       momentum[i] = force[i] = external_force[i] = Vec<D>{};
-    }
+    });
   }
   /// Every block active (small grids: tests, grid output).
   void activate_all() {
@@ -125,9 +125,7 @@ struct Grid {
   }
 
   /// Bytes held per stored node, and per block of the domain (the slot table).
-  static constexpr std::size_t bytes_per_node() {
-    return sizeof(Real) + 5 * sizeof(Vec<D>);
-  }
+  static constexpr std::size_t bytes_per_node() { return sizeof(Real) + 5 * sizeof(Vec<D>); }
   static constexpr std::size_t bytes_per_block() {
     return static_cast<std::size_t>(nodes_per_block) * bytes_per_node() + sizeof(std::int64_t);
   }

@@ -2,7 +2,6 @@
 // that lets P2G scatter in parallel with a fixed summation order (DESIGN-NOTES: the grid block as
 // the unit of work).
 #pragma once
-#include <omp.h>
 
 #include <algorithm>
 #include <array>
@@ -12,6 +11,7 @@
 
 #include "materia/core/error.hpp"
 #include "materia/grid/grid.hpp"
+#include "materia/parallel/exec.hpp"
 
 namespace materia::grid {
 
@@ -109,11 +109,10 @@ void bin_particles(const GridGeometry<D>& geo, const std::vector<Vec<D>, A>& x, 
   const Real inv_h = Real(1) / geo.cell_size;
   // One share per thread the run may use; each share is one iteration, so every share is binned
   // whatever team the runtime actually gives.
-  const int threads = omp_get_max_threads();
+  const int threads = parallel::max_threads();
   b.runs.resize(static_cast<std::size_t>(threads));
   auto share = [&](int t) { return n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads); };
-#pragma omp parallel for schedule(static)
-  for (int t = 0; t < threads; ++t) {
+  parallel::for_each(threads, [&](int t) {
     auto& runs = b.runs[static_cast<std::size_t>(t)];
     runs.clear();
     const std::size_t j0 = share(t), j1 = share(t + 1);
@@ -141,7 +140,7 @@ void bin_particles(const GridGeometry<D>& geo, const std::vector<Vec<D>, A>& x, 
           runs.push_back(Run{keys[l], static_cast<std::uint32_t>(jb + l), 1, 0});
       }
     }
-  }
+  });
   b.touched.clear();
   for (const auto& runs : b.runs)
     for (const Run& r : runs) {
@@ -172,11 +171,11 @@ void bin_particles(const GridGeometry<D>& geo, const std::vector<Vec<D>, A>& x, 
       r.destination = static_cast<std::uint32_t>(f);
       f += r.length;
     }
-#pragma omp parallel for schedule(static)
-  for (int t = 0; t < threads; ++t)
+  parallel::for_each(threads, [&](int t) {
     for (const Run& r : b.runs[static_cast<std::size_t>(t)])
       for (std::uint32_t l = 0; l < r.length; ++l)
         b.order[r.destination + l] = static_cast<std::uint32_t>(first + r.begin + l);
+  });
   for (std::uint32_t k : b.touched) b.count[k] = 0;
   for (auto& c : b.coloured) c.clear();
   for (std::size_t q = 0; q < b.bins.size(); ++q) {
@@ -190,7 +189,7 @@ void bin_particles(const GridGeometry<D>& geo, const std::vector<Vec<D>, A>& x, 
 /// the shapes of width 3, whose base is the node below x - h/2; 0 for the others), keeping
 /// ascending index among equal cells (a counting sort per bin). The reordering that follows
 /// (solver::sort_particles) then stores the particles that share a stencil base next to each other,
-/// and G2P sums them as one group (transfer/group_sums.hpp). Which order a bin's particles have
+/// and G2P sums them as one group (transfer/cpu/group_sums.hpp). Which order a bin's particles have
 /// changes the P2G sums' order, never whether they are the same for any thread count.
 template <int D, class A>
 void sort_bins_by_base(const GridGeometry<D>& geo, const std::vector<Vec<D>, A>& x, Real shift, ParticleBlocks<D>& b) {
@@ -199,8 +198,7 @@ void sort_bins_by_base(const GridGeometry<D>& geo, const std::vector<Vec<D>, A>&
   constexpr int keys = grid::ipow_int(span, D);
   const Real inv_h = Real(1) / geo.cell_size;
   const auto nb = static_cast<std::ptrdiff_t>(b.bins.size());
-#pragma omp parallel for schedule(dynamic, 1)
-  for (std::ptrdiff_t q = 0; q < nb; ++q) {
+  parallel::for_each_balanced(nb, 1, [&](std::ptrdiff_t q) {
     const auto& bin = b.bins[static_cast<std::size_t>(q)];
     static thread_local std::vector<std::uint32_t> count, key, sorted;
     const std::size_t n = bin.end - bin.begin;
@@ -217,14 +215,14 @@ void sort_bins_by_base(const GridGeometry<D>& geo, const std::vector<Vec<D>, A>&
       key[j] = static_cast<std::uint32_t>(k);
       in_order = in_order && (j == 0 || key[j - 1] <= key[j]);
     }
-    if (in_order) continue;  // the bin's particles (ascending index) are sorted already
+    if (in_order) return;  // the bin's particles (ascending index) are sorted already
     count.assign(keys + 1, 0);
     sorted.resize(n);
     for (std::size_t j = 0; j < n; ++j) ++count[static_cast<std::size_t>(key[j]) + 1];
     for (int k = 0; k < keys; ++k) count[static_cast<std::size_t>(k) + 1] += count[static_cast<std::size_t>(k)];
     for (std::size_t j = 0; j < n; ++j) sorted[count[key[j]]++] = b.order[bin.begin + j];
     std::copy(sorted.begin(), sorted.end(), b.order.begin() + static_cast<std::ptrdiff_t>(bin.begin));
-  }
+  });
 }
 
 /// Offset of the r-th reached grid block (r in 0 .. 2^D, row-major over {0,1}^D).
@@ -302,8 +300,8 @@ std::size_t for_each_bin_by_colour(const ParticleBlocks<D>& b, Fn&& fn) {
   std::size_t failed = static_cast<std::size_t>(-1);
   for (const auto& bins : b.coloured) {
     const auto nb = static_cast<std::ptrdiff_t>(bins.size());
-#pragma omp parallel for schedule(dynamic, 1) reduction(min : failed)
-    for (std::ptrdiff_t q = 0; q < nb; ++q) failed = std::min(failed, fn(bins[static_cast<std::size_t>(q)]));
+    failed = parallel::min_over_balanced(nb, 1, failed,
+                                         [&](std::ptrdiff_t q) { return fn(bins[static_cast<std::size_t>(q)]); });
   }
   return failed;
 }
@@ -311,11 +309,9 @@ std::size_t for_each_bin_by_colour(const ParticleBlocks<D>& b, Fn&& fn) {
 /// Calls fn(q) for every bin q in parallel (gather passes: each call writes its own particles).
 template <int D, class Fn>
 std::size_t for_each_bin(const ParticleBlocks<D>& b, Fn&& fn) {
-  std::size_t failed = static_cast<std::size_t>(-1);
   const auto nb = static_cast<std::ptrdiff_t>(b.bins.size());
-#pragma omp parallel for schedule(dynamic, 1) reduction(min : failed)
-  for (std::ptrdiff_t q = 0; q < nb; ++q) failed = std::min(failed, fn(static_cast<std::size_t>(q)));
-  return failed;
+  return parallel::min_over_balanced(nb, 1, static_cast<std::size_t>(-1),
+                                     [&](std::ptrdiff_t q) { return fn(static_cast<std::size_t>(q)); });
 }
 
 }  // namespace materia::grid

@@ -52,4 +52,26 @@ inline Lame read_lame(const ParamSource& r) {
   return {lambda, mu};
 }
 
+/// The keys of an isotropic elastic model: density and one pair of elastic constants.
+template <class Params>
+constexpr auto isotropic_elastic_keys() {
+  constexpr std::array<Param<Params>, 1> density{
+      {{"density", "kg/m^3", "reference density rho0", required, positive, &Params::density}}};
+  std::array<Param<Params>, 6> all{};
+  all[0] = density[0];
+  const auto pairs = elastic_constant_keys<Params>();
+  for (std::size_t i = 0; i < pairs.size(); ++i) all[i + 1] = pairs[i];
+  return all;
+}
+
+/// Params {density, lambda, mu} of an isotropic elastic model from its declared keys.
+template <class Params, std::size_t N>
+Params read_isotropic_elastic(const ParamSource& src, const std::array<Param<Params>, N>& keys) {
+  Params p = read_declared<Params>(src, keys);
+  const Lame l = read_lame(src);
+  p.lambda = l.lambda;
+  p.mu = l.mu;
+  return p;
+}
+
 }  // namespace materia::materials

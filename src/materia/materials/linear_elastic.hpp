@@ -20,16 +20,8 @@ struct LinearElastic {
     Real mu = 0;       ///< Pa, shear modulus
   };
   static constexpr const char* summary = "small-strain isotropic elasticity, Jaumann stress rate (objective)";
-  static constexpr auto params = join(std::array<Param<Params>, 1>{{{"density", "kg/m^3", "reference density rho0",
-                                                                     required, positive, &Params::density}}},
-                                      elastic_constant_keys<Params>());
-  static Params read(const ParamSource& src) {
-    Params p = read_declared<Params>(src, params);
-    const Lame l = read_lame(src);
-    p.lambda = l.lambda;
-    p.mu = l.mu;
-    return p;
-  }
+  static constexpr auto params = isotropic_elastic_keys<Params>();
+  static Params read(const ParamSource& src) { return read_isotropic_elastic<Params>(src, params); }
 
   template <int D>
   static void update(const Params& p, Real dt, PointState<D>& s) {

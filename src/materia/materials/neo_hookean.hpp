@@ -21,16 +21,8 @@ struct NeoHookean {
     Real mu = 0;       ///< Pa
   };
   static constexpr const char* summary = "compressible neo-Hookean: tau = mu (F F^T - I) + lambda ln(J) I";
-  static constexpr auto params = join(std::array<Param<Params>, 1>{{{"density", "kg/m^3", "reference density rho0",
-                                                                     required, positive, &Params::density}}},
-                                      elastic_constant_keys<Params>());
-  static Params read(const ParamSource& src) {
-    Params p = read_declared<Params>(src, params);
-    const Lame l = read_lame(src);
-    p.lambda = l.lambda;
-    p.mu = l.mu;
-    return p;
-  }
+  static constexpr auto params = isotropic_elastic_keys<Params>();
+  static Params read(const ParamSource& src) { return read_isotropic_elastic<Params>(src, params); }
 
   /// Stored energy per unit reference volume W(F) (J/m^3).
   template <int D>

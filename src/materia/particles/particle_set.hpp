@@ -11,6 +11,7 @@
 
 #include "materia/core/page_allocator.hpp"
 #include "materia/core/vec.hpp"
+#include "materia/parallel/exec.hpp"
 
 namespace materia::particles {
 
@@ -121,18 +122,17 @@ struct ParticleSet {
       std::byte* out = scratch.data();
       const auto* src = static_cast<const std::byte*>(data);
       const auto n = static_cast<std::ptrdiff_t>(order.size());
-#pragma omp parallel for schedule(static)
-      for (std::ptrdiff_t j = 0; j < n; ++j)
+      parallel::for_each(n, [&](std::ptrdiff_t j) {
         std::memcpy(out + static_cast<std::size_t>(j) * bytes_each,
                     src + order[static_cast<std::size_t>(j)] * bytes_each, bytes_each);
+      });
       constexpr std::size_t piece = std::size_t(1) << 16;
       const auto pieces = static_cast<std::ptrdiff_t>((bytes + piece - 1) / piece);
       auto* in = static_cast<std::byte*>(data);
-#pragma omp parallel for schedule(static)
-      for (std::ptrdiff_t k = 0; k < pieces; ++k) {
+      parallel::for_each(pieces, [&](std::ptrdiff_t k) {
         const std::size_t b = static_cast<std::size_t>(k) * piece;
         std::memcpy(in + b, out + b, std::min(piece, bytes - b));
-      }
+      });
     };
     auto apply = [&](auto& v) {
       using T = typename std::remove_reference_t<decltype(v)>::value_type;

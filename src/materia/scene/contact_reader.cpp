@@ -92,22 +92,12 @@ void read_contact(toml::table& root, const std::string& file, Scene& s) {
                 {"fields", "normal", "detection", "friction", "pair", "surface_offset", "compression",
                  "penalty_exponent", "smoothing_alpha", "smoothing_beta"});
   Contact& c = s.contact;
-  const std::string fields = r.choice("fields", {"single", "body", "material"}, "body");
-  c.fields = fields == "single" ? contact::FieldsBy::single
-                                : (fields == "body" ? contact::FieldsBy::body : contact::FieldsBy::material);
-  const std::string normal = r.choice("normal", {"mass_gradient", "volume_gradient", "average", "logistic"}, "average");
-  c.normal = normal == "mass_gradient"     ? contact::NormalKind::mass_gradient
-             : normal == "volume_gradient" ? contact::NormalKind::volume_gradient
-             : normal == "logistic"        ? contact::NormalKind::logistic
-                                           : contact::NormalKind::average;
-  const std::string detection =
-      r.choice("detection", {"nodes", "distance", "extrapolated", "penalty", "smoothing", "logistic"}, "nodes");
-  c.detection = detection == "nodes"          ? contact::Detection::nodes
-                : detection == "distance"     ? contact::Detection::distance
-                : detection == "extrapolated" ? contact::Detection::extrapolated
-                : detection == "penalty"      ? contact::Detection::penalty
-                : detection == "logistic"     ? contact::Detection::logistic
-                                              : contact::Detection::smoothing;
+  auto pick = [&](const char* key, const auto& table, const char* fallback) {
+    return *value_of(table, r.choice(key, names_of(table), fallback));
+  };
+  c.fields = pick("fields", contact::fields_choices, "body");
+  c.normal = pick("normal", contact::normal_choices, "average");
+  c.detection = pick("detection", contact::detection_choices, "nodes");
   c.friction = read_friction(r, "friction", 0);
   // The extrapolated positions of two touching bodies lie about this far apart (cells): Nairn's 0.8
   // for linear and GIMP shapes at 2 particles per cell; the wider B-spline stencils reach deeper

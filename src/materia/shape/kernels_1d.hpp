@@ -22,7 +22,7 @@ struct Linear {
   }
   /// The stencil base: the node below xi.
   static int base_of(Real xi) { return static_cast<int>(std::floor(xi - base_shift)); }
-  /// The weights from f = xi - base in [0, 1), for a Real or a vector of them (transfer/group_sums.hpp).
+  /// The weights from f = xi - base in [0, 1), for a Real or a vector of them (transfer/cpu/group_sums.hpp).
   template <class T>
   static void weights_of_fraction(T f, T* w, T* dw) {
     w[0] = Real(1) - f;
@@ -109,7 +109,7 @@ struct BSpline2 {
   /// The stencil base: the node below xi - 1/2.
   static int base_of(Real xi) { return static_cast<int>(std::floor(xi - base_shift)); }
   /// The weights from f = xi - base in [0.5, 1.5) (distances f, f - 1, f - 2 to the three nodes),
-  /// for a Real or a vector of them (transfer/group_sums.hpp).
+  /// for a Real or a vector of them (transfer/cpu/group_sums.hpp).
   template <class T>
   static void weights_of_fraction(T f, T* w, T* dw) {
     w[0] = Real(0.5) * (Real(1.5) - f) * (Real(1.5) - f);

@@ -9,8 +9,9 @@
 #include <vector>
 
 #include "materia/core/error.hpp"
-#include "materia/core/lanes8.hpp"
+#include "materia/core/simd.hpp"
 #include "materia/materials/update_stress.hpp"
+#include "materia/parallel/exec.hpp"
 #include "materia/solver/simulation.hpp"
 
 namespace materia::solver {
@@ -61,7 +62,7 @@ template <int D>
 inline constexpr int check_lanes = materials::lane_update_width;
 
 /// Whether the N consecutive particles i .. i + N - 1 are surely valid (3D, a particle per vector
-/// lane, core/lanes8.hpp): the tests of particle_tests on the same sums in the same order, except
+/// lane, core/simd.hpp): the tests of particle_tests on the same sums in the same order, except
 /// that J > 0 becomes J > 64 eps (sum |F_ab|)^3, a bound on how differently the lanes may round
 /// det F. A block that fails is tested again particle by particle, so the verdict is always
 /// particle_is_valid's.
@@ -168,18 +169,18 @@ void check_particles(const Simulation<D>& sim) {
   const auto& geo = sim.geometry();
   const Vec<D> upper = geo.upper();
   const auto n = static_cast<std::ptrdiff_t>(p.size());
-  std::size_t first = no_problem;
   // check_lanes particles at a time: in 3D a block that is surely valid needs no further test.
   constexpr std::ptrdiff_t w = check_lanes;
-#pragma omp parallel for schedule(static) reduction(min : first)
-  for (std::ptrdiff_t k = 0; k < n; k += w) {
+  const std::size_t first = parallel::min_over((n + w - 1) / w, no_problem, [&](std::ptrdiff_t g) {
+    const std::ptrdiff_t k = g * w;
     const auto i = static_cast<std::size_t>(k);
     if constexpr (D == 3)
-      if (k + w <= n && surely_valid(p, i, geo, upper)) continue;
+      if (k + w <= n && surely_valid(p, i, geo, upper)) return no_problem;
     const std::size_t end = std::min(i + static_cast<std::size_t>(w), static_cast<std::size_t>(n));
     for (std::size_t j = i; j < end; ++j)
-      if (j < first && particle_problem(p, j, geo) != ParticleProblem::none) first = j;
-  }
+      if (particle_problem(p, j, geo) != ParticleProblem::none) return j;
+    return no_problem;
+  });
   report_particle_problem(sim, first);
 }
 

@@ -4,6 +4,7 @@
 #include "materia/boundary/penalty.hpp"
 #include "materia/contact/multi_field.hpp"
 #include "materia/materials/wave_speed.hpp"
+#include "materia/parallel/exec.hpp"
 #include "materia/solver/checks.hpp"
 #include "materia/solver/simulation.hpp"
 
@@ -18,11 +19,11 @@ void set_rigid_velocities(Simulation<D>& sim, std::vector<Vec<D>> grid::Grid<D>:
     auto& g = f.grid;
     auto& v = g.*velocity;
     const Index n = g.size();
-#pragma omp parallel for schedule(static)
-    for (Index k = 0; k < n; ++k)
+    parallel::for_each(n, [&](Index k) {
       v[static_cast<std::size_t>(k)] = g.mass[static_cast<std::size_t>(k)] > 0
                                            ? r.velocity_at_point(g.geometry.node_position(g.node_ijk(k)))
                                            : Vec<D>{};
+    });
   }
 }
 

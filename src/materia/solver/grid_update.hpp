@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "materia/grid/grid.hpp"
+#include "materia/parallel/exec.hpp"
 
 namespace materia::solver {
 
@@ -10,11 +11,10 @@ namespace materia::solver {
 template <int D>
 void grid_velocities(grid::Grid<D>& g) {
   const Index n = g.size();
-#pragma omp parallel for schedule(static)
-  for (Index k = 0; k < n; ++k) {
+  parallel::for_each(n, [&](Index k) {
     const auto i = static_cast<std::size_t>(k);
     g.velocity[i] = g.mass[i] > 0 ? (Real(1) / g.mass[i]) * g.momentum[i] : Vec<D>{};
-  }
+  });
 }
 
 /// v_new = v + dt [(f_int + f_ext) / m + g - damping v] at node i (with mass) of velocity v.
@@ -29,15 +29,14 @@ inline Vec<D> updated_velocity(const grid::Grid<D>& g, std::size_t i, const Vec<
 template <int D>
 void integrate_grid(grid::Grid<D>& g, const Vec<D>& gravity, Real damping, Real dt) {
   const Index n = g.size();
-#pragma omp parallel for schedule(static)
-  for (Index k = 0; k < n; ++k) {
+  parallel::for_each(n, [&](Index k) {
     const auto i = static_cast<std::size_t>(k);
     if (g.mass[i] > 0) {
       g.velocity_new[i] = updated_velocity(g, i, g.velocity[i], gravity, damping, dt);
     } else {
       g.velocity_new[i] = Vec<D>{};
     }
-  }
+  });
 }
 
 /// grid_velocities and integrate_grid in one pass, for a grid whose walls are applied to both
@@ -49,8 +48,7 @@ void integrate_grid(grid::Grid<D>& g, const Vec<D>& gravity, Real damping, Real 
 template <int D>
 void grid_velocities_and_update(grid::Grid<D>& g, const Vec<D>& gravity, Real damping, Real dt) {
   const Index n = g.size();
-#pragma omp parallel for schedule(static)
-  for (Index k = 0; k < n; ++k) {
+  parallel::for_each(n, [&](Index k) {
     const auto i = static_cast<std::size_t>(k);
     if (g.mass[i] > 0) {
       const Vec<D> v = (Real(1) / g.mass[i]) * g.momentum[i];
@@ -59,7 +57,7 @@ void grid_velocities_and_update(grid::Grid<D>& g, const Vec<D>& gravity, Real da
     } else {
       g.velocity[i] = g.velocity_new[i] = Vec<D>{};
     }
-  }
+  });
 }
 
 /// Energy exchanged on the grid over one step (J), midpoint rule with the constrained velocities.
@@ -75,8 +73,7 @@ GridWork grid_work(const grid::Grid<D>& g, const Vec<D>& gravity, Real damping, 
   constexpr Index npb = grid::Grid<D>::nodes_per_block;
   const auto nb = static_cast<std::ptrdiff_t>(g.active.size());
   std::vector<GridWork> part(g.active.size());
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t b = 0; b < nb; ++b) {
+  parallel::for_each(nb, [&](std::ptrdiff_t b) {
     GridWork w;
     for (Index k = b * npb; k < (b + 1) * npb; ++k) {
       const auto i = static_cast<std::size_t>(k);
@@ -86,7 +83,7 @@ GridWork grid_work(const grid::Grid<D>& g, const Vec<D>& gravity, Real damping, 
       w.damping += dt * damping * g.mass[i] * dot(g.velocity[i], v_mid);
     }
     part[static_cast<std::size_t>(b)] = w;
-  }
+  });
   GridWork w;
   for (const GridWork& p : part) {
     w.external += p.external;

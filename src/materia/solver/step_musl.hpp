@@ -10,14 +10,7 @@ void step_musl(Simulation<D>& sim, Real dt) {
   using transfer::Advect;
   const StepContext<D> c = begin_step(sim, dt);
   const Couplings<D, S> couple(sim);
-  bin_and_activate(sim, c);
-  deposit<D, S>(sim, c, transfer::Deposit::all);
-  halo::sum_partials_into_owners(sim);
-  couple.after_p2g(sim, c);
-  grid_solve(sim, c, couple);
-  couple.after_grid_update(sim, c);
-  book_grid_work(sim, c);
-  halo::copy_velocities_to_ghosts(sim);
+  p2g_and_grid_solve(sim, c, couple);  // as USL (step_usl.hpp)
   g2p_velocity<D, S>(sim, c, Advect::none);
   remap_momentum<D, S>(sim, c);
   halo::sum_partials_into_owners(sim);  // (the remap's partials)

@@ -20,10 +20,10 @@ void grid_solve(Simulation<D>& sim, const StepContext<D>& c, const Couplings<D, 
   }
 }
 
+/// The first half of USL and MUSL: everything deposited at once, the grid solved, the updated
+/// velocities ready for G2P.
 template <int D, class S>
-void step_usl(Simulation<D>& sim, Real dt) {
-  const StepContext<D> c = begin_step(sim, dt);
-  const Couplings<D, S> couple(sim);
+void p2g_and_grid_solve(Simulation<D>& sim, const StepContext<D>& c, const Couplings<D, S>& couple) {
   bin_and_activate(sim, c);
   deposit<D, S>(sim, c, transfer::Deposit::all);
   halo::sum_partials_into_owners(sim);
@@ -32,6 +32,13 @@ void step_usl(Simulation<D>& sim, Real dt) {
   couple.after_grid_update(sim, c);
   book_grid_work(sim, c);
   halo::copy_velocities_to_ghosts(sim);
+}
+
+template <int D, class S>
+void step_usl(Simulation<D>& sim, Real dt) {
+  const StepContext<D> c = begin_step(sim, dt);
+  const Couplings<D, S> couple(sim);
+  p2g_and_grid_solve(sim, c, couple);
   const std::size_t problem = g2p_stress_and_check<D, S>(sim, c);  // G2P, stress, checks in one pass
   couple.end_of_step(sim, c);
   halo::migrate_particles(sim);

@@ -8,7 +8,7 @@
 #include <type_traits>
 
 #include "materia/core/prefetch.hpp"
-#include "materia/transfer/group_sums.hpp"
+#include "materia/transfer/cpu/group_sums.hpp"
 #include "materia/transfer/p2g.hpp"
 
 namespace materia::transfer {

@@ -6,26 +6,10 @@
 #include <array>
 #include <vector>
 
+#include "materia/core/simd.hpp"
 #include "materia/grid/particle_blocks.hpp"
 
 namespace materia::transfer {
-
-/// A node record of L lanes: the fields a pass moves between particles and one node, packed so that
-/// one node's update is one vector operation (GCC/Clang vector extension; the compiler maps it to
-/// AVX-512, AVX2 or SSE as the target allows).
-template <int L>
-struct LanesOf {
-  typedef Real type __attribute__((vector_size(L * sizeof(Real))));
-};
-template <int L>
-using Lanes = typename LanesOf<L>::type;
-
-/// Smallest power of two >= n (lane counts).
-constexpr int lane_count(int n) {
-  int l = 1;
-  while (l < n) l *= 2;
-  return l;
-}
 
 /// Size (and zero) a thread's local grid.
 template <class T>

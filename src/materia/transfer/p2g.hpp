@@ -8,10 +8,11 @@
 #include "materia/grid/particle_blocks.hpp"
 #include "materia/particles/particle_set.hpp"
 #include "materia/shape/weights.hpp"
+#include "materia/transfer/cpu/fast_paths.hpp"
+#include "materia/transfer/cpu/p2g_linear.hpp"
+#include "materia/transfer/cpu/p2g_mls.hpp"
 #include "materia/transfer/deposit.hpp"
 #include "materia/transfer/local_grid.hpp"
-#include "materia/transfer/p2g_linear.hpp"
-#include "materia/transfer/p2g_mls.hpp"
 #include "materia/transfer/separable.hpp"
 #include "materia/transfer/transfer.hpp"
 
@@ -46,11 +47,6 @@ inline bool particle_stencil(const particles::ParticleSet<D>& p, std::size_t i, 
                              shape::StencilOf<D, S>& st) {
   return shape::compute_stencil<D, S>(geo, p.position[i], particle_domain<D, S>(p, i), st);
 }
-
-/// True when a pass with transfer T needs the weight gradients: everything but MLS, whose force
-/// and velocity gradient use w_ip D_p^-1 (x_i - x_p) instead (Hu et al. 2018, eq. 17).
-template <class S, Transfer T>
-inline constexpr bool uses_mls_gradient = T == Transfer::mls&& supports_mls<S>;
 
 /// Weights of particle i. False if its CPDI or cpGIMP domain spans more nodes than the stencil.
 template <int D, class S>
@@ -181,17 +177,6 @@ void p2g_kernel(const particles::ParticleSet<D>& p, grid::ParticleBlocks<D>& blo
   });
   if (failed != no_failure) throw_domain_too_large(p, failed);
 }
-
-/// The passes that run a cell's particles at a time with the stencil nodes in vector lanes
-/// (p2g_linear.hpp): linear shapes in 3D, without affine terms (PIC, FLIP, or forces only).
-template <int D, class S, Transfer T, Deposit What>
-inline constexpr bool p2g_in_lanes =
-    D == 3 && std::is_same_v<S, shape::Linear> && !(deposits_momentum(What) && is_affine(T));
-
-/// The passes whose per-particle set-up runs eight particles per vector lane (p2g_mls.hpp): MLS
-/// with quadratic B-splines in 3D, without body forces.
-template <int D, class S, Transfer T>
-inline constexpr bool p2g_setup_in_lanes = D == 3 && std::is_same_v<S, shape::BSpline2>&& uses_mls_gradient<S, T>;
 
 /// Deposit `what` of every particle on the grid; `body` says whether particles carry body forces.
 template <int D, class S>

@@ -1,5 +1,6 @@
-// Eight particles' 3x3 matrices as nine vectors of 8 lanes (lane l = particle l) and back, for the
-// kernels that run a particle per lane on records stored one particle after another (AoS).
+// The SIMD lane type of the CPU kernels (Lanes<L>), and eight particles' 3x3 matrices as nine
+// vectors of 8 lanes (lane l = particle l) and back, for the kernels that run a particle per lane on
+// records stored one particle after another (AoS).
 //
 // Row l of the 8 x 9 block (particle l's matrix, row-major) is read as one vector of its first 8
 // entries; an 8 x 8 transpose (three rounds of two-operand shuffles, 24 in all) turns those into
@@ -13,9 +14,25 @@
 
 namespace materia {
 
-/// Eight Real lanes (GCC/Clang vector extension: one AVX-512 register in double precision, one
-/// AVX2 register in single).
-typedef Real Lanes8 __attribute__((vector_size(8 * sizeof(Real))));
+/// L Real lanes: the one vector type of the CPU kernels (GCC/Clang vector extension; the compiler
+/// maps it to AVX-512, AVX2 or SSE as the target allows). A node record of L lanes packs the fields
+/// a pass moves between particles and one node, so that one node's update is one vector operation.
+template <int L>
+struct LanesOf {
+  typedef Real type __attribute__((vector_size(L * sizeof(Real))));
+};
+template <int L>
+using Lanes = typename LanesOf<L>::type;
+
+/// Smallest power of two >= n (lane counts).
+constexpr int lane_count(int n) {
+  int l = 1;
+  while (l < n) l *= 2;
+  return l;
+}
+
+/// Eight Real lanes (one AVX-512 register in double precision, one AVX2 register in single).
+using Lanes8 = Lanes<8>;
 
 /// Whether index[0..N-1] are N consecutive particles (whose records then lie in a row).
 template <int N, class I>
@@ -85,7 +102,7 @@ inline T det_lanes8(const T (&f)[9]) {
 
 /// Sixteen Real lanes: two blocks of eight particles side by side (one AVX-512 register in single
 /// precision), for the lane code that can fill it.
-typedef Real Lanes16 __attribute__((vector_size(16 * sizeof(Real))));
+using Lanes16 = Lanes<16>;
 
 /// Two eight-lane vectors as one of sixteen, and back.
 inline Lanes16 join_lanes8(const Lanes8& lo, const Lanes8& hi) {

@@ -7,7 +7,7 @@
 // Per chunk of a bin's particles, two passes:
 // 1. set-up, eight particles per vector lane: the cell and the fractions f = xi - floor(xi), m,
 //    m v, the force columns q = -V_p sigma_p (V_p = J V0, det F in lanes) and m b, read through the
-//    8 x 8 transposes of core/lanes8.hpp and stored per quantity for the chunk;
+//    8 x 8 transposes of core/simd.hpp and stored per quantity for the chunk;
 // 2. scatter, particle by particle: the eight node weights w_n = X_n Y_n Z_n (X_n = 1 - f_x or f_x
 //    by the node's offset) and gradients, one vector each, and per record lane one multiply-add
 //    into that lane's node vector; when the cell changes, the node vectors are transposed into
@@ -20,14 +20,14 @@
 #include <cstring>
 #include <vector>
 
-#include "materia/core/lanes8.hpp"
 #include "materia/core/prefetch.hpp"
+#include "materia/core/simd.hpp"
 #include "materia/grid/grid.hpp"
 #include "materia/grid/particle_blocks.hpp"
 #include "materia/particles/particle_set.hpp"
 #include "materia/shape/kernels_1d.hpp"
+#include "materia/transfer/cpu/eight_records.hpp"
 #include "materia/transfer/deposit.hpp"
-#include "materia/transfer/eight_records.hpp"
 
 namespace materia::transfer::linear_lanes {
 

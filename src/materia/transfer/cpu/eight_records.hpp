@@ -9,8 +9,8 @@
 #include <cstdint>
 #include <cstring>
 
-#include "materia/core/lanes8.hpp"
 #include "materia/core/prefetch.hpp"
+#include "materia/core/simd.hpp"
 #include "materia/particles/particle_set.hpp"
 #include "materia/transfer/local_grid.hpp"
 

@@ -6,7 +6,7 @@
 // costs about as much as the 27 record updates and overlaps them. Here, per chunk of a bin's
 // particles:
 // 1. set-up, eight particles per lane: the same quantities from the particle records (read through
-//    the 8 x 8 transposes of core/lanes8.hpp), then u_0 and A_a transposed into each particle's
+//    the 8 x 8 transposes of core/simd.hpp), then u_0 and A_a transposed into each particle's
 //    four record vectors and stored with its 1D weights and its stencil base;
 // 2. scatter, particle by particle, as in p2g_kernel (separable_scatter); in single precision two
 //    consecutive particles of one stencil base at a time, one per half of a 16-float vector
@@ -20,15 +20,15 @@
 #include <type_traits>
 #include <vector>
 
-#include "materia/core/lanes8.hpp"
 #include "materia/core/prefetch.hpp"
+#include "materia/core/simd.hpp"
 #include "materia/grid/grid.hpp"
 #include "materia/grid/particle_blocks.hpp"
 #include "materia/particles/particle_set.hpp"
 #include "materia/shape/kernels_1d.hpp"
 #include "materia/shape/weights.hpp"
+#include "materia/transfer/cpu/eight_records.hpp"
 #include "materia/transfer/deposit.hpp"
-#include "materia/transfer/eight_records.hpp"
 #include "materia/transfer/separable.hpp"
 
 namespace materia::transfer::mls_lanes {
