@@ -61,14 +61,12 @@ inline constexpr std::array<Named<Detection>, 6> detection_choices = {{
 /// Friction coefficient meaning stick (no relative tangential motion while in contact).
 inline constexpr Real stick = std::numeric_limits<Real>::infinity();
 
-/// Contact settings of a run (fields indexed as Simulation::fields).
-struct ContactSettings {
+/// The contact method as the [contact] table chooses it: the scene reads it (scene::Contact adds
+/// the friction by body pair) and the run keeps it (ContactSettings adds the friction by field pair).
+struct ContactMethod {
   FieldsBy fields = FieldsBy::single;
   NormalKind normal = NormalKind::average;
   Detection detection = Detection::nodes;
-  /// Coulomb coefficient mu of each pair of fields, row-major fields x fields (stick = infinity).
-  std::vector<Real> friction;
-  std::size_t field_count = 1;
   /// Linear cutoff of distance-based detection, in cells: the gap is
   /// (x_o - x_k) . n - surface_offset h (Nairn recommends 0.8 for 2 particles per cell).
   Real surface_offset = 0.8;
@@ -79,6 +77,13 @@ struct ContactSettings {
   Real penalty_exponent = 2;
   /// alpha and beta of the Gao et al. smoothing function.
   Real smoothing_alpha = 1, smoothing_beta = 2;
+};
+
+/// Contact settings of a run (fields indexed as Simulation::fields).
+struct ContactSettings : ContactMethod {
+  /// Coulomb coefficient mu of each pair of fields, row-major fields x fields (stick = infinity).
+  std::vector<Real> friction;
+  std::size_t field_count = 1;
 
   Real mu(std::size_t a, std::size_t b) const { return friction[a * field_count + b]; }
   bool multi_field() const { return fields != FieldsBy::single; }

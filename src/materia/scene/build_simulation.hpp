@@ -183,14 +183,7 @@ void build_fields(const Scene& s, solver::Simulation<D>& sim) {
   }
   // Friction per pair of fields.
   auto& cs = sim.contact;
-  cs.fields = c.fields;
-  cs.normal = c.normal;
-  cs.detection = c.detection;
-  cs.surface_offset = c.surface_offset;
-  cs.compression = c.compression;
-  cs.penalty_exponent = c.penalty_exponent;
-  cs.smoothing_alpha = c.smoothing_alpha;
-  cs.smoothing_beta = c.smoothing_beta;
+  static_cast<contact::ContactMethod&>(cs) = c;  // the method as the scene chose it
   cs.field_count = nf;
   cs.friction.assign(nf * nf, c.friction);
   for (const ContactPair& pr : c.pairs) {

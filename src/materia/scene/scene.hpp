@@ -69,16 +69,9 @@ struct ObstacleSpec {
 };
 
 /// The [contact] table.
-struct Contact {
-  contact::FieldsBy fields = contact::FieldsBy::single;
-  contact::NormalKind normal = contact::NormalKind::average;
-  contact::Detection detection = contact::Detection::nodes;
+struct Contact : contact::ContactMethod {
   Real friction = 0;  ///< every pair not listed (contact::stick = infinity)
   std::vector<ContactPair> pairs;
-  Real surface_offset = 0.8;  ///< cells
-  bool compression = false;   ///< also in contact while the surface is compressed (Bardenhagen 2001)
-  Real penalty_exponent = 2;
-  Real smoothing_alpha = 1, smoothing_beta = 2;
 };
 
 struct Load {

@@ -2,6 +2,7 @@
 #pragma once
 #include <array>
 
+#include "materia/parallel/reduce.hpp"
 #include "materia/solver/simulation.hpp"
 #include "materia/transfer/p2g.hpp"
 
@@ -55,18 +56,19 @@ Diagnostics diagnose(const Simulation<D>& sim) {
   d.external_work = sim.external_work;
   d.dissipated = sim.damping_loss + sim.contact_loss;
   const bool affine = transfer::is_affine(sim.settings.transfer);
-  shape::StencilOf<D, S> st;
   for (const auto& r : sim.rigid_bodies) add_rigid_body(r, d);
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  // The particles of each bin of each field (every particle once) summed in bin order, the bins'
+  // partials added in block-key order (parallel/reduce.hpp).
+  auto add_particle = [&](Diagnostics& pd, std::size_t i, shape::StencilOf<D, S>& st) {
     const Real m = p.mass[i];
     const Vec<D>& v = p.velocity[i];
     const Vec<D>& x = p.position[i];
-    d.mass += m;
-    if (!sim.rigid_bodies.empty() && sim.is_rigid(i)) continue;
-    d.kinetic += Real(0.5) * m * dot(v, v);
-    d.strain += p.strain_energy[i];
-    d.dissipated += p.dissipated_energy[i];
-    for (int a = 0; a < D; ++a) d.momentum[static_cast<std::size_t>(a)] += m * v[a];
+    pd.mass += m;
+    if (!sim.rigid_bodies.empty() && sim.is_rigid(i)) return;
+    pd.kinetic += Real(0.5) * m * dot(v, v);
+    pd.strain += p.strain_energy[i];
+    pd.dissipated += p.dissipated_energy[i];
+    for (int a = 0; a < D; ++a) pd.momentum[static_cast<std::size_t>(a)] += m * v[a];
     Mat<D> cd;
     if (affine && transfer::particle_stencil<D, S>(p, i, sim.geometry(), st)) {
       Mat<D> inertia;
@@ -77,15 +79,37 @@ Diagnostics diagnose(const Simulation<D>& sim) {
       cd = p.affine[i] * inertia;
       // Kinetic energy of the affine field v_p + C_p (x - x_p) as the grid sees it:
       // sum_i w_ip m_p |C_p (x_i - x_p)|^2 / 2 = m_p (C_p D_p) : C_p / 2.
-      d.kinetic += Real(0.5) * m * ddot(cd, p.affine[i]);
+      pd.kinetic += Real(0.5) * m * ddot(cd, p.affine[i]);
     }
     if constexpr (D == 2) {
-      d.angular_momentum[2] += m * (x[0] * v[1] - x[1] * v[0] + cd(1, 0) - cd(0, 1));
+      pd.angular_momentum[2] += m * (x[0] * v[1] - x[1] * v[0] + cd(1, 0) - cd(0, 1));
     } else if constexpr (D == 3) {
-      d.angular_momentum[0] += m * (x[1] * v[2] - x[2] * v[1] + cd(2, 1) - cd(1, 2));
-      d.angular_momentum[1] += m * (x[2] * v[0] - x[0] * v[2] + cd(0, 2) - cd(2, 0));
-      d.angular_momentum[2] += m * (x[0] * v[1] - x[1] * v[0] + cd(1, 0) - cd(0, 1));
+      pd.angular_momentum[0] += m * (x[1] * v[2] - x[2] * v[1] + cd(2, 1) - cd(1, 2));
+      pd.angular_momentum[1] += m * (x[2] * v[0] - x[0] * v[2] + cd(0, 2) - cd(2, 0));
+      pd.angular_momentum[2] += m * (x[0] * v[1] - x[1] * v[0] + cd(1, 0) - cd(0, 1));
     }
+  };
+  auto combine = [](Diagnostics& total, const Diagnostics& part) {
+    total.mass += part.mass;
+    total.kinetic += part.kinetic;
+    total.strain += part.strain;
+    total.dissipated += part.dissipated;
+    for (std::size_t a = 0; a < 3; ++a) {
+      total.momentum[a] += part.momentum[a];
+      total.angular_momentum[a] += part.angular_momentum[a];
+    }
+  };
+  for (const auto& f : sim.fields) {
+    const auto& b = f.blocks;
+    d = parallel::ordered_reduce(
+        b.bins.size(), d,
+        [&](std::size_t q) {
+          Diagnostics pd;
+          shape::StencilOf<D, S> st;
+          for (std::size_t j = b.bins[q].begin; j < b.bins[q].end; ++j) add_particle(pd, b.order[j], st);
+          return pd;
+        },
+        combine);
   }
   return d;
 }
