@@ -16,9 +16,9 @@
 #include "materia/transfer/separable.hpp"
 
 using namespace materia;
+using materia::Lanes;
 using transfer::group_lanes;
 using transfer::GroupLanes;
-using materia::Lanes;
 
 namespace {
 

@@ -1,8 +1,8 @@
 // Settings of multi-velocity-field contact and the contact law at one node, for one field against
 // the centre of mass (Bardenhagen et al. 2000, 2001; Nairn 2013).
 #pragma once
-#include <array>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -55,7 +55,8 @@ inline constexpr std::array<Named<Detection>, 6> detection_choices = {{
     {Detection::extrapolated, "extrapolated", "and the extrapolated-edge gap < 0 (Hammerquist & Nairn 2018)"},
     {Detection::penalty, "penalty", "correction scaled by the penalty function of the gap (Ma et al. 2014)"},
     {Detection::smoothing, "smoothing", "correction scaled by the smoothing function of the gap (Gao et al. 2022)"},
-    {Detection::logistic, "logistic", "and the separation along the logistic-regression normal < 0 (Nairn et al. 2020)"},
+    {Detection::logistic, "logistic",
+     "and the separation along the logistic-regression normal < 0 (Nairn et al. 2020)"},
 }};
 
 /// Friction coefficient meaning stick (no relative tangential motion while in contact).

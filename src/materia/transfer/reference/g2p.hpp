@@ -57,8 +57,8 @@ void g2p_velocity(const grid::Grid<D>& g, const grid::ParticleBlocks<D>& blocks,
 /// L_p = sum_i v_i grad w_ip^T from the grid velocity v (for MLS sum_i w_ip v_i (x_i - x_p)^T
 /// D_p^-1), and with Advect::position x_p += dt sum_i w_ip v_new_i.
 template <int D, class S>
-void g2p_velocity_gradient(const grid::Grid<D>& g, const grid::ParticleBlocks<D>& blocks,
-                           particles::ParticleSet<D>& p, Transfer t, Real dt, Advect advect) {
+void g2p_velocity_gradient(const grid::Grid<D>& g, const grid::ParticleBlocks<D>& blocks, particles::ParticleSet<D>& p,
+                           Transfer t, Real dt, Advect advect) {
   bool mls = false;
   Real inv_inertia = 0;
   if constexpr (supports_mls<S>) {
