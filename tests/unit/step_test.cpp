@@ -1,5 +1,5 @@
 // Step-level tests: one particle and one step through each scheme's verb list (what each scheme
-// reads and writes, in order), and momentum through a wall's ghost fold.
+// reads and writes, in order), and a particle sliding along a slip wall.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -91,10 +91,11 @@ TEST(Step, EachSchemeTakesItsStrainRateWhereItShould) {
   }
 }
 
-// A particle inside the ghost band of a slip wall, sliding along it: the ghost fold hands the
-// image's share back, so the tangential velocity is kept and the normal one stays zero (without
-// the fold the nodes beyond the wall would take part of its momentum away).
-TEST(Step, MomentumThroughTheWallFold) {
+// A particle inside the ghost band of a slip wall, sliding along it: the wall keeps its tangential
+// velocity and holds the normal one at zero over several steps, in every scheme. (A lone particle
+// gives every node its own velocity, so this does not see the ghost fold itself: the folds are
+// tested node by node in walls_test.cpp, and through the stresses by V4.)
+TEST(Step, SlidingAlongASlipWallKeepsTheTangentialVelocity) {
   const char* slip = "{ x_min = \"slip\", x_max = \"open\", y_min = \"open\", y_max = \"open\" }";
   for (const char* scheme : {"usf", "usl", "musl"})
     for (const char* shape : {"bspline2", "linear"}) {
