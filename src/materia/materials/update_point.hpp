@@ -58,4 +58,19 @@ inline void update_point(const typename Model::Params& params, particles::Partic
   columns.store(i, st);
 }
 
+/// update_point for the particles index[0 .. n) of one material, one at a time (L of index[k] is
+/// gradient(k)); a model's state columns are found once.
+template <class Model, int D, class I, class Gradient>
+void update_points(const typename Model::Params& params, particles::ParticleSet<D>& p, const I* index, std::size_t n,
+                   Real dt, Gradient&& gradient) {
+  if constexpr (has_state<Model>) {
+    const StateColumns<Model, D> columns(p);
+    for (std::size_t k = 0; k < n; ++k)
+      update_point<Model>(params, p, static_cast<std::size_t>(index[k]), gradient(k), dt, columns);
+  } else {
+    for (std::size_t k = 0; k < n; ++k)
+      update_point<Model>(params, p, static_cast<std::size_t>(index[k]), gradient(k), dt);
+  }
+}
+
 }  // namespace materia::materials

@@ -33,9 +33,7 @@ void update_stress_of(const Material& m, particles::ParticleSet<D>& p, const I* 
         if constexpr (is_one_dimensional<Model> && D != 1) {
           // rejected when the scene loads
         } else if constexpr (has_state<Model>) {
-          const StateColumns<Model, D> columns(p);
-          for (std::size_t k = 0; k < n; ++k)
-            update_point<Model>(params, p, static_cast<std::size_t>(index[k]), gradient(k), dt, columns);
+          update_points<Model>(params, p, index, n, dt, gradient);
         } else if constexpr (updates_in_lanes<Model, D>) {
           constexpr std::size_t w = N;
           std::size_t done = 0;                 // index[0 .. done) updated
@@ -65,8 +63,7 @@ void update_stress_of(const Material& m, particles::ParticleSet<D>& p, const I* 
         } else if constexpr (takes_log_of_j<Model, D>) {
           update_with_logs<Model>(params, p, index, n, dt, gradient);
         } else {
-          for (std::size_t k = 0; k < n; ++k)
-            update_point<Model>(params, p, static_cast<std::size_t>(index[k]), gradient(k), dt);
+          update_points<Model>(params, p, index, n, dt, gradient);
         }
       },
       m.params);

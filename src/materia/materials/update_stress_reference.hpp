@@ -15,12 +15,9 @@ void update_stress_reference(const std::vector<Material>& materials, const std::
         [&](const auto& params) {
           using Model = typename ModelOf<std::decay_t<decltype(params)>>::type;
           if constexpr (!(is_one_dimensional<Model> && D != 1)) {
-            if constexpr (has_state<Model>) {
-              const StateColumns<Model, D> columns(p);
-              for (std::size_t i : group.particles) update_point<Model>(params, p, i, p.gradient(i), dt, columns);
-            } else {
-              for (std::size_t i : group.particles) update_point<Model>(params, p, i, p.gradient(i), dt);
-            }
+            const std::size_t* index = group.particles.data();
+            update_points<Model>(params, p, index, group.particles.size(), dt,
+                                 [&](std::size_t k) -> const Mat<D>& { return p.gradient(index[k]); });
           }
         },
         materials[static_cast<std::size_t>(group.material)].params);

@@ -115,8 +115,9 @@ struct ParticleSet {
   /// added.
   template <class Scratch>
   void permute(const std::vector<std::uint32_t>& order, Scratch& scratch) {
-    // Gather `count` records of `bytes` each (count = order.size()) through the scratch.
-    auto gather = [&](void* data, std::size_t bytes_each) {
+    // Gather order.size() records of `bytes_each` bytes through the scratch (a compile-time size,
+    // std::integral_constant, for the typed arrays: their copies inline).
+    auto gather = [&](void* data, auto bytes_each) {
       const std::size_t bytes = order.size() * bytes_each;
       if (scratch.size() < bytes) scratch.resize(bytes);
       std::byte* out = scratch.data();
@@ -138,7 +139,7 @@ struct ParticleSet {
       using T = typename std::remove_reference_t<decltype(v)>::value_type;
       static_assert(std::is_trivially_copyable_v<T>);
       if (v.size() != order.size() || v.empty()) return;  // an optional array that is not stored
-      gather(v.data(), sizeof(T));
+      gather(v.data(), std::integral_constant<std::size_t, sizeof(T)>{});
     };
     apply(id), apply(body), apply(material), apply(mass), apply(volume0), apply(position), apply(position0);
     apply(velocity), apply(affine), apply(velocity_gradient), apply(deformation), apply(stress), apply(domain0);

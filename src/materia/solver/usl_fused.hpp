@@ -47,14 +47,8 @@ std::size_t g2p_stress_and_check(Simulation<D>& sim, const StepContext<D>& c) {
   if (reference_kernels(sim)) {  // the three passes one after the other, plainly
     g2p_velocity<D, S>(sim, c, transfer::Advect::position);
     update_stress(sim, c);
-    timed(sim, Kernel::check, [&] {
-      for (const auto& f : sim.fields)
-        if (!f.is_rigid())
-          for (std::size_t i : f.blocks.order)
-            if (!particle_is_valid(sim.particles, i, f.grid.geometry, f.grid.geometry.upper()))
-              first_problem = std::min(first_problem, i);
-    });
-    return first_problem;
+    check_all_particles(sim);  // throws for the first invalid particle, as USF and MUSL
+    return no_problem;
   }
   timed(sim, Kernel::g2p, [&] {
     each_deformable(sim, [&](auto& f) {
