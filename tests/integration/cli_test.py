@@ -828,18 +828,30 @@ fields = "body"
 
 
 def case_grid_too_large(tmp):
-    text = scene_3d_domain(1.0e5, 1.0, 2.0, "center = [5.0, 5.0, 5.0], radius = 1.5")
+    # A column of 1e12 cells in a grid of 1e15: the particles and the grid blocks they reach cannot
+    # fit. (The grid alone costs nothing: only the blocks near particles are stored, see below.)
+    text = scene_3d_domain(1.0e5, 1.0, 1.0e4, "center = [5.0, 5.0, 5.0], radius = 1.5")
     scene = write(os.path.join(tmp, "scene.toml"), text)
     out = os.path.join(tmp, "out")
     start = time.time()
     code, _, err = run(["run", scene, "--output", out, "--quiet"], timeout=30)
-    check(code == 2, "a grid of 1e15 cells: exit %d, expected 2 (stderr %s)" % (code, err.strip()))
+    check(code == 2, "a column of 1e12 cells: exit %d, expected 2 (stderr %s)" % (code, err.strip()))
     check(re.search(r"\d+(\.\d+)?(e\+?\d+)? ?[GTP]iB", err), "the message gives no memory estimate: %r" % err)
     check("cell_size" in err, "the message does not say what to change: %r" % err)
     check(not os.path.exists(out), "a refused run created the output directory")
     check(time.time() - start < 10, "the refusal took %.1f s" % (time.time() - start))
     code, _, err = run(["check", scene], timeout=30)
-    check(code == 2, "check of a grid of 1e15 cells: exit %d, expected 2" % code)
+    check(code == 2, "check of a column of 1e12 cells: exit %d, expected 2" % code)
+    # The same grid with a small column and ball: nothing is sized by the domain, so check accepts
+    # it at once with an estimate that follows the particles.
+    text = scene_3d_domain(1.0e5, 1.0, 2.0, "center = [5.0, 5.0, 5.0], radius = 1.5")
+    scene = write(os.path.join(tmp, "small.toml"), text)
+    start = time.time()
+    code, text_out, err = run(["check", scene], timeout=30)
+    check(code == 0, "check of a small body in a grid of 1e15 cells: exit %d: %s" % (code, err.strip()))
+    mib = re.search(r"memory estimate:\s+([0-9.]+) MiB", text_out)
+    check(mib is not None and float(mib.group(1)) < 200, "the estimate is not sparse: %r" % text_out)
+    check(time.time() - start < 10, "check took %.1f s" % (time.time() - start))
 
 
 CASES = {name[5:]: fn for name, fn in sorted(globals().items()) if name.startswith("case_")}

@@ -2,7 +2,9 @@
 """The module layering of ARCHITECTURE.md, enforced: every #include "materia/MODULE/..." in
 src/materia/<module>/ must name the module itself or one it may include (the table below, which
 ARCHITECTURE.md's module diagram shows). A new include across the layers fails here; the one known
-exception (penalty obstacles deposit like P2G) is listed with its file.
+exception (penalty obstacles deposit like P2G) is listed with its file. Threads are the parallel
+layer's: no OpenMP and no thread_local state outside parallel/ and the application (app/ sets the
+thread count).
 
 Usage: layering_test.py [SRC_ROOT]
 """
@@ -34,6 +36,8 @@ for m in LOWER:
 # weights (ARCHITECTURE.md, modules).
 EXCEPTIONS = {("boundary/penalty.hpp", "shape"), ("boundary/penalty.hpp", "transfer")}
 INCLUDE = re.compile(r'#include "materia/([a-z_0-9]+)/')
+THREADING = re.compile(r'#\s*pragma\s+omp|#include\s*<omp\.h>|\bthread_local\b|\bomp_[a-z_]+\(')
+THREAD_MODULES = ("parallel", "app")
 
 
 def main():
@@ -51,6 +55,10 @@ def main():
                 rel = os.path.relpath(os.path.join(dirpath, f), root)
                 with open(os.path.join(dirpath, f)) as fh:
                     for n, line in enumerate(fh, 1):
+                        code = line.split("//", 1)[0]
+                        if module not in THREAD_MODULES and THREADING.search(code):
+                            bad.append(f"{rel}:{n}: OpenMP or thread_local outside the parallel layer "
+                                       "(use parallel/exec.hpp and parallel/scratch.hpp)")
                         m = INCLUDE.match(line.strip())
                         if not m:
                             continue

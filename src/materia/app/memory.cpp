@@ -21,19 +21,18 @@ MemoryEstimate estimate_memory(const scene::Scene& s) {
   const auto cells = s.cells();
   double nodes = 1;
   for (int a = 0; a < D; ++a) nodes *= cells[static_cast<std::size_t>(a)] + 1.0 + 2 * grid::ghost_layers;
-  const double node_bytes = D == 1   ? grid::Grid<1>::bytes_per_node()
-                            : D == 2 ? grid::Grid<2>::bytes_per_node()
-                                     : grid::Grid<3>::bytes_per_node();
+  const double block_bytes = D == 1   ? grid::Grid<1>::bytes_per_block()
+                             : D == 2 ? grid::Grid<2>::bytes_per_block()
+                                      : grid::Grid<3>::bytes_per_block();
   double history_bytes = 0;  // the models' state columns (materials/model.hpp)
   for (const auto& f : scene::state_fields_of(s.materials)) history_bytes += f.components * double(sizeof(Real));
   const double particle_bytes = (D == 1   ? particles::ParticleSet<1>::bytes_per_particle()
                                  : D == 2 ? particles::ParticleSet<2>::bytes_per_particle()
                                           : particles::ParticleSet<3>::bytes_per_particle()) +
                                 history_bytes + 400.0;  // one output frame: ~40 numbers, base64 encoded
-  // The grid is sparse: blocks of 8^D nodes where particles are (grid/grid.hpp), plus a 4-byte
-  // slot per block of the whole domain and per particle block (the tables of the sort). The
-  // blocks are estimated from each body's bounding box at the start, one block of margin each way.
-  const double block_nodes = std::pow(8.0, D);
+  // The grid is sparse: blocks of 8^D nodes where particles are, with their key -> slot table
+  // (grid/grid.hpp); nothing is sized by the domain. The blocks are estimated from each body's
+  // bounding box at the start, one block of margin each way.
   double domain_blocks = 1;
   for (int a = 0; a < D; ++a)
     domain_blocks *= std::ceil((cells[static_cast<std::size_t>(a)] + 1.0 + 2 * grid::ghost_layers) / 8);
@@ -63,7 +62,7 @@ MemoryEstimate estimate_memory(const scene::Scene& s) {
     if (b.geometry.kind != scene::Geometry::Kind::file) count += n;
     body_blocks += blocks;
   }
-  m.grid = std::min(body_blocks, domain_blocks) * block_nodes * node_bytes + 8.0 * domain_blocks;
+  m.grid = std::min(body_blocks, domain_blocks) * block_bytes;
   if (s.output.grid) m.grid += nodes * 7 * 8 * 3;  // the dense grid image of each frame, while it is written
   m.particles = count * particle_bytes;
   if (D == 3) {

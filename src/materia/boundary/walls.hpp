@@ -62,7 +62,7 @@ void for_each_wall_node(const Walls<D>& walls, const grid::Grid<D>& g, Fn&& fn) 
         auto bc = g.block_coord(g.active[slot]);
         if (bc[static_cast<std::size_t>(a)] != gk / B) continue;
         bc[static_cast<std::size_t>(a)] = gm / B;
-        const std::int32_t mslot = g.slot_of[static_cast<std::size_t>(g.block_key(bc))];
+        const std::int32_t mslot = g.slot(bc);
         if (mslot == G::no_slot) continue;
         bc[static_cast<std::size_t>(a)] = gk / B;
         // The block's nodes in the layer, the last direction fastest: local index

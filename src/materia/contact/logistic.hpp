@@ -159,14 +159,14 @@ void fit_logistic(const particles::ParticleSet<D>& p, const std::vector<grid::Ve
   // Contact nodes: nodes of blocks two or more fields store where two or more fields have mass.
   if (nf > 64) throw RunError("contact supports at most 64 velocity fields");
   const SharedBlocks<D> shared = shared_blocks(fields);
-  const std::vector<std::int64_t>& keys = shared.keys;
+  const std::vector<grid::BlockKey>& keys = shared.keys;
   const std::vector<std::int32_t>& slots = shared.slots;
   out.fields = nf;
   out.node_id.assign(keys.size() * npb, -1);
-  std::vector<std::int32_t> q_of_key(g0.slot_of.size(), -1);
+  grid::BlockTable q_of_key;  // shared block key -> its index q
+  q_of_key.assign(keys);
   std::int32_t nodes = 0;
   for (std::size_t q = 0; q < keys.size(); ++q) {
-    q_of_key[static_cast<std::size_t>(keys[q])] = static_cast<std::int32_t>(q);
     for (int l = 0; l < npb; ++l) {
       int present = 0;
       for (std::size_t k = 0; k < nf; ++k) {
@@ -193,7 +193,7 @@ void fit_logistic(const particles::ParticleSet<D>& p, const std::vector<grid::Ve
           c[static_cast<std::size_t>(a)] = gi / B;
           l = l * B + gi % B;
         }
-        const std::int32_t q = q_of_key[static_cast<std::size_t>(g0.block_key(c))];
+        const std::int32_t q = q_of_key.find(g0.block_key(c));
         if (q < 0) continue;
         const std::int32_t id = out.node_id[static_cast<std::size_t>(q) * npb + static_cast<std::size_t>(l)];
         if (id >= 0) cloud[static_cast<std::size_t>(id)].push_back(static_cast<std::uint32_t>(i));

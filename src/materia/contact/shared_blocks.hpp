@@ -10,7 +10,7 @@ namespace materia::contact {
 /// The nodes where fields meet: blocks stored by two or more fields, with each field's slot.
 template <int D>
 struct SharedBlocks {
-  std::vector<std::int64_t> keys;
+  std::vector<grid::BlockKey> keys;
   std::vector<std::int32_t> slots;  ///< keys.size() x fields, no_slot where a field lacks the block
 };
 
@@ -19,17 +19,15 @@ SharedBlocks<D> shared_blocks(const std::vector<grid::VelocityField<D>>& fields)
   SharedBlocks<D> s;
   const std::size_t nf = fields.size();
   for (std::size_t a = 0; a < nf; ++a)
-    for (std::int64_t key : fields[a].grid.active) {
+    for (grid::BlockKey key : fields[a].grid.active) {
       bool earlier = false;  // counted at the first field that stores it
-      for (std::size_t b = 0; b < a && !earlier; ++b)
-        earlier = fields[b].grid.slot_of[static_cast<std::size_t>(key)] != grid::Grid<D>::no_slot;
+      for (std::size_t b = 0; b < a && !earlier; ++b) earlier = fields[b].grid.slot(key) != grid::Grid<D>::no_slot;
       if (earlier) continue;
       int count = 0;
-      for (std::size_t b = 0; b < nf; ++b)
-        count += fields[b].grid.slot_of[static_cast<std::size_t>(key)] != grid::Grid<D>::no_slot;
+      for (std::size_t b = 0; b < nf; ++b) count += fields[b].grid.slot(key) != grid::Grid<D>::no_slot;
       if (count < 2) continue;
       s.keys.push_back(key);
-      for (std::size_t b = 0; b < nf; ++b) s.slots.push_back(fields[b].grid.slot_of[static_cast<std::size_t>(key)]);
+      for (std::size_t b = 0; b < nf; ++b) s.slots.push_back(fields[b].grid.slot(key));
     }
   return s;
 }

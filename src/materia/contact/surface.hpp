@@ -36,8 +36,8 @@ void deposit_surface_kernel(const particles::ParticleSet<D>& p, const grid::Velo
   constexpr auto& offsets = transfer::StencilOffsets<D, S::width>::local;
   const bool by_mass = normal == NormalKind::mass_gradient;
   const std::size_t failed = grid::for_each_bin_by_colour(f.blocks, [&](std::size_t q) {
-    static thread_local std::vector<V> acc;
-    transfer::ensure_size(acc, LocalGrid<D>::size);
+    struct SurfaceGrid;
+    V* const acc = f.blocks.scratch.template get<SurfaceGrid, V>(LocalGrid<D>::size);  // zero between bins
     const auto& bin = f.blocks.bins[q];
     const auto corner = LocalGrid<D>::corner(bin.coord);
     std::size_t bad = transfer::no_failure;
@@ -48,7 +48,7 @@ void deposit_surface_kernel(const particles::ParticleSet<D>& p, const grid::Velo
         bad = std::min(bad, i);
         continue;
       }
-      V* const at = acc.data() + LocalGrid<D>::index(wt.base, corner);
+      V* const at = acc + LocalGrid<D>::index(wt.base, corner);
       const Real weight = by_mass ? p.mass[i] : p.volume(i);
       V mx{};
       for (int a = 0; a < D; ++a) mx[D + a] = p.mass[i] * p.position[i][a];

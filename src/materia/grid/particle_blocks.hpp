@@ -12,6 +12,7 @@
 #include "materia/core/error.hpp"
 #include "materia/grid/grid.hpp"
 #include "materia/parallel/exec.hpp"
+#include "materia/parallel/scratch.hpp"
 
 namespace materia::grid {
 
@@ -53,6 +54,7 @@ struct ParticleBlocks {
 
   struct Bin {
     std::array<int, D> coord{};               ///< block coordinates
+    BlockKey key = 0;                         ///< Grid::block_key(coord)
     std::size_t begin = 0, end = 0;           ///< order[begin .. end) are its particles
     std::array<std::int32_t, reach> slots{};  ///< grid slots of blocks coord + {0,1}^D (row-major), or no_slot
   };
@@ -64,26 +66,28 @@ struct ParticleBlocks {
   /// the G2P passes of the same step read (the positions move only in the last of them); cleared
   /// by binning, and then G2P visits all the reached blocks' nodes.
   std::vector<NodeBox<D>> reached;
-  // Scratch of the counting sort, kept between steps (count is all zero between calls).
+  /// Work space of the passes over the bins (P2G's local grids, G2P's chunks, ...), per thread;
+  /// mutable: the passes that only read the bins use it too.
+  mutable parallel::Scratch scratch;
+  // Scratch of the sort, kept between steps.
   struct Run {
-    std::uint32_t key;            ///< block key of the run's particles
+    BlockKey key;                 ///< block key of the run's particles
     std::uint32_t begin, length;  ///< particles first + begin .. + length - 1 (relative to first)
     std::uint32_t destination;    ///< where the run goes in `order`
   };
-  std::vector<std::uint32_t> count;
-  std::vector<std::uint32_t> touched;
   std::vector<std::vector<Run>> runs;  ///< per thread, over its contiguous share of the particles
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> by_key;  ///< (thread, run) in ascending key
 };
 
 /// Bin the particles first .. last - 1 at positions x (m) by block (the particles of one velocity
 /// field; by default all): a counting sort over runs of equal keys. Each thread computes the keys
-/// of a contiguous share of the particles and splits it into runs; the counts, the bins and each
-/// run's place are then found serially over the runs (particles kept in block order by
-/// solver::sort_particles form few runs: about the bins plus twice the particles that changed
-/// block since the last reordering), and the threads write their runs into `order`. The result is
-/// the same for any thread count: a bin's particles in ascending index. The per-block counts are
-/// reset after use, so no pass touches every block of a large, mostly empty domain. `order` holds
-/// the particle indices themselves.
+/// of a contiguous share of the particles and splits it into runs; the runs are then sorted by key
+/// (stable: particle order within a key), which gives the bins and each run's place (particles kept
+/// in block order by solver::sort_particles form few runs, already in key order: about the bins
+/// plus twice the particles that changed block since the last reordering), and the threads write
+/// their runs into `order`. The result is the same for any thread count: bins in ascending Morton
+/// key, a bin's particles in ascending index. Nothing is sized by the domain. `order` holds the
+/// particle indices themselves.
 ///
 /// A particle is binned by the cell floor(x / h - shift) (clamped to the grid): shift = 0.5 bins the
 /// shapes of width 3 by the cell of their stencil base, so the particles that share a base share a
@@ -96,13 +100,8 @@ void bin_particles(const GridGeometry<D>& geo, const std::vector<Vec<D>, A>& x, 
   first = std::min(first, last);
   const std::size_t n = last - first;
   constexpr int B = ParticleBlocks<D>::block_cells;
-  std::uint64_t nb = 1;
-  for (int a = 0; a < D; ++a) {
+  for (int a = 0; a < D; ++a)
     b.blocks[static_cast<std::size_t>(a)] = (geo.cells[static_cast<std::size_t>(a)] + B - 1) / B;
-    nb *= static_cast<std::uint64_t>(b.blocks[static_cast<std::size_t>(a)]);
-  }
-  if (nb >= (std::uint64_t(1) << 32)) throw RunError("the grid has more than 2^32 blocks of 8^D cells");
-  if (b.count.size() != nb) b.count.assign(nb, 0);
   if (x.size() >= (std::size_t(1) << 32)) throw RunError("more than 2^32 particles");
   b.reached.clear();
   b.order.resize(n);
@@ -119,19 +118,18 @@ void bin_particles(const GridGeometry<D>& geo, const std::vector<Vec<D>, A>& x, 
     // The keys of a batch first, in a loop without branches that the compiler vectorises, then
     // the runs of equal keys.
     constexpr std::size_t batch = 256;
-    std::uint32_t keys[batch];
+    BlockKey keys[batch];
     for (std::size_t jb = j0; jb < j1; jb += batch) {
       const std::size_t len = std::min(batch, j1 - jb);
       for (std::size_t l = 0; l < len; ++l) {
         const std::size_t i = first + jb + l;
-        std::uint32_t k = 0;
+        std::array<int, D> c{};
         for (int a = 0; a < D; ++a) {
-          const Real c = std::floor((x[i][a] - geo.origin[a]) * inv_h - shift);
-          const auto cell =
-              static_cast<std::uint32_t>(std::clamp(c, Real(0), Real(geo.cells[static_cast<std::size_t>(a)] - 1)));
-          k = k * static_cast<std::uint32_t>(b.blocks[static_cast<std::size_t>(a)]) + cell / B;
+          const Real cell = std::floor((x[i][a] - geo.origin[a]) * inv_h - shift);
+          c[static_cast<std::size_t>(a)] =
+              static_cast<int>(std::clamp(cell, Real(0), Real(geo.cells[static_cast<std::size_t>(a)] - 1))) / B;
         }
-        keys[l] = k;
+        keys[l] = morton_key<D>(c);
       }
       for (std::size_t l = 0; l < len; ++l) {
         if (!runs.empty() && runs.back().key == keys[l])
@@ -141,42 +139,35 @@ void bin_particles(const GridGeometry<D>& geo, const std::vector<Vec<D>, A>& x, 
       }
     }
   });
-  b.touched.clear();
-  for (const auto& runs : b.runs)
-    for (const Run& r : runs) {
-      if (b.count[r.key] == 0) b.touched.push_back(r.key);
-      b.count[r.key] += r.length;
+  // The runs in ascending key, particle order among equal keys.
+  b.by_key.clear();
+  for (std::size_t t = 0; t < b.runs.size(); ++t)
+    for (std::size_t r = 0; r < b.runs[t].size(); ++r)
+      b.by_key.emplace_back(static_cast<std::uint32_t>(t), static_cast<std::uint32_t>(r));
+  auto key_of = [&](const std::pair<std::uint32_t, std::uint32_t>& q) { return b.runs[q.first][q.second].key; };
+  auto before = [&](const auto& p, const auto& q) { return key_of(p) < key_of(q); };
+  if (!std::is_sorted(b.by_key.begin(), b.by_key.end(), before))
+    std::stable_sort(b.by_key.begin(), b.by_key.end(), before);
+  b.bins.clear();
+  std::uint32_t place = 0;
+  for (const auto& q : b.by_key) {
+    Run& r = b.runs[q.first][q.second];
+    if (b.bins.empty() || b.bins.back().key != r.key) {
+      typename ParticleBlocks<D>::Bin bin;
+      bin.key = r.key;
+      bin.coord = Grid<D>::block_coord(r.key);
+      bin.begin = bin.end = place;
+      b.bins.push_back(bin);
     }
-  std::sort(b.touched.begin(), b.touched.end());
-  b.bins.resize(b.touched.size());
-  std::size_t begin = 0;
-  for (std::size_t q = 0; q < b.touched.size(); ++q) {
-    auto& bin = b.bins[q];
-    std::uint32_t r = b.touched[q];
-    for (int a = D - 1; a >= 0; --a) {
-      const auto nbl = static_cast<std::uint32_t>(b.blocks[static_cast<std::size_t>(a)]);
-      bin.coord[static_cast<std::size_t>(a)] = static_cast<int>(r % nbl);
-      r /= nbl;
-    }
-    bin.begin = begin;
-    begin += b.count[b.touched[q]];
-    bin.end = begin;
-    b.count[b.touched[q]] = static_cast<std::uint32_t>(q);  // reused as the bin index while filling
+    r.destination = place;
+    place += r.length;
+    b.bins.back().end = place;
   }
-  std::vector<std::size_t> fill(b.bins.size());
-  for (std::size_t q = 0; q < b.bins.size(); ++q) fill[q] = b.bins[q].begin;
-  for (auto& runs : b.runs)
-    for (Run& r : runs) {
-      std::size_t& f = fill[b.count[r.key]];
-      r.destination = static_cast<std::uint32_t>(f);
-      f += r.length;
-    }
   parallel::for_each(threads, [&](int t) {
     for (const Run& r : b.runs[static_cast<std::size_t>(t)])
       for (std::uint32_t l = 0; l < r.length; ++l)
         b.order[r.destination + l] = static_cast<std::uint32_t>(first + r.begin + l);
   });
-  for (std::uint32_t k : b.touched) b.count[k] = 0;
   for (auto& c : b.coloured) c.clear();
   for (std::size_t q = 0; q < b.bins.size(); ++q) {
     int colour = 0;
@@ -198,11 +189,14 @@ void sort_bins_by_base(const GridGeometry<D>& geo, const std::vector<Vec<D>, A>&
   constexpr int keys = grid::ipow_int(span, D);
   const Real inv_h = Real(1) / geo.cell_size;
   const auto nb = static_cast<std::ptrdiff_t>(b.bins.size());
+  struct SortCount;
+  struct SortKey;
+  struct SortOut;
+  b.scratch.prepare();
   parallel::for_each_balanced(nb, 1, [&](std::ptrdiff_t q) {
     const auto& bin = b.bins[static_cast<std::size_t>(q)];
-    static thread_local std::vector<std::uint32_t> count, key, sorted;
     const std::size_t n = bin.end - bin.begin;
-    key.resize(n);
+    std::uint32_t* const key = b.scratch.template get<SortKey, std::uint32_t>(n);
     bool in_order = true;
     for (std::size_t j = 0; j < n; ++j) {
       const auto& xi = x[b.order[bin.begin + j]];
@@ -216,12 +210,13 @@ void sort_bins_by_base(const GridGeometry<D>& geo, const std::vector<Vec<D>, A>&
       in_order = in_order && (j == 0 || key[j - 1] <= key[j]);
     }
     if (in_order) return;  // the bin's particles (ascending index) are sorted already
-    count.assign(keys + 1, 0);
-    sorted.resize(n);
+    std::uint32_t* const count = b.scratch.template get<SortCount, std::uint32_t>(keys + 1);
+    std::uint32_t* const sorted = b.scratch.template get<SortOut, std::uint32_t>(n);
+    std::fill(count, count + keys + 1, 0u);
     for (std::size_t j = 0; j < n; ++j) ++count[static_cast<std::size_t>(key[j]) + 1];
     for (int k = 0; k < keys; ++k) count[static_cast<std::size_t>(k) + 1] += count[static_cast<std::size_t>(k)];
     for (std::size_t j = 0; j < n; ++j) sorted[count[key[j]]++] = b.order[bin.begin + j];
-    std::copy(sorted.begin(), sorted.end(), b.order.begin() + static_cast<std::ptrdiff_t>(bin.begin));
+    std::copy(sorted, sorted + n, b.order.begin() + static_cast<std::ptrdiff_t>(bin.begin));
   });
 }
 
@@ -242,7 +237,7 @@ constexpr std::array<int, D> reach_offset(int r) {
 /// block). Fields are zeroed; each bin learns the slots of the blocks it reaches.
 template <int D>
 void activate_blocks(ParticleBlocks<D>& b, Grid<D>& g, const std::vector<int>& mirrored_faces) {
-  std::vector<std::int64_t> keys;
+  std::vector<BlockKey> keys;
   keys.reserve(b.bins.size() * ParticleBlocks<D>::reach);
   auto add = [&](const std::array<int, D>& c) {
     for (int a = 0; a < D; ++a)
@@ -283,13 +278,8 @@ void activate_blocks(ParticleBlocks<D>& b, Grid<D>& g, const std::vector<int>& m
     for (int r = 0; r < ParticleBlocks<D>::reach; ++r) {
       auto c = bin.coord;
       const auto o = reach_offset<D>(r);
-      bool inside = true;
-      for (int a = 0; a < D; ++a) {
-        c[static_cast<std::size_t>(a)] += o[static_cast<std::size_t>(a)];
-        inside = inside && c[static_cast<std::size_t>(a)] < g.blocks[static_cast<std::size_t>(a)];
-      }
-      bin.slots[static_cast<std::size_t>(r)] =
-          inside ? g.slot_of[static_cast<std::size_t>(g.block_key(c))] : Grid<D>::no_slot;
+      for (int a = 0; a < D; ++a) c[static_cast<std::size_t>(a)] += o[static_cast<std::size_t>(a)];
+      bin.slots[static_cast<std::size_t>(r)] = g.slot(c);
     }
 }
 
@@ -298,6 +288,7 @@ void activate_blocks(ParticleBlocks<D>& b, Grid<D>& g, const std::vector<int>& m
 template <int D, class Fn>
 std::size_t for_each_bin_by_colour(const ParticleBlocks<D>& b, Fn&& fn) {
   std::size_t failed = static_cast<std::size_t>(-1);
+  b.scratch.prepare();
   for (const auto& bins : b.coloured) {
     const auto nb = static_cast<std::ptrdiff_t>(bins.size());
     failed = parallel::min_over_balanced(nb, 1, failed,
@@ -309,6 +300,7 @@ std::size_t for_each_bin_by_colour(const ParticleBlocks<D>& b, Fn&& fn) {
 /// Calls fn(q) for every bin q in parallel (gather passes: each call writes its own particles).
 template <int D, class Fn>
 std::size_t for_each_bin(const ParticleBlocks<D>& b, Fn&& fn) {
+  b.scratch.prepare();
   const auto nb = static_cast<std::ptrdiff_t>(b.bins.size());
   return parallel::min_over_balanced(nb, 1, static_cast<std::size_t>(-1),
                                      [&](std::ptrdiff_t q) { return fn(static_cast<std::size_t>(q)); });

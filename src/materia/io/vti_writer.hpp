@@ -12,7 +12,8 @@ namespace materia::io {
 /// Node mass (kg), velocity after the last grid update (m/s) and force (N) on nodes 0..cells, as a
 /// dense image: nodes of blocks the sparse grid did not store are written as empty (zero). With
 /// several velocity fields (contact) the image holds their sums: total mass, centre-of-mass
-/// velocity sum m_k v_k / sum m_k, total internal force.
+/// velocity sum m_k v_k / sum m_k, total internal force. The models' node fields (Grid::columns)
+/// follow by name, summed over the velocity fields.
 template <int D>
 std::string grid_vti(const std::vector<const grid::Grid<D>*>& grids) {
   const auto& geo = grids.front()->geometry;
@@ -58,6 +59,27 @@ std::string grid_vti(const std::vector<const grid::Grid<D>*>& grids) {
   arr("mass", 1, mass);
   arr("velocity", 3, vel);
   arr("internal_force", 3, force);
+  for (const grid::NodeColumn& c : grids.front()->columns) {
+    std::vector<double> v;
+    v.reserve(static_cast<std::size_t>(n[0] * n[1] * n[2] * c.components));
+    for (int k = 0; k < n[2]; ++k)
+      for (int j = 0; j < n[1]; ++j)
+        for (int i = 0; i < n[0]; ++i) {
+          std::array<int, D> ijk{};
+          const int idx[3] = {i, j, k};
+          for (int a = 0; a < D; ++a) ijk[static_cast<std::size_t>(a)] = idx[a];
+          for (int q = 0; q < c.components; ++q) {
+            double sum = 0;
+            for (const auto* g : grids) {
+              const Index node = g->node_index(ijk);
+              const grid::NodeColumn* gc = g->column(c.name);
+              if (node >= 0 && gc) sum += gc->values[static_cast<std::size_t>(node * c.components + q)];
+            }
+            v.push_back(sum);
+          }
+        }
+    arr(c.name.c_str(), c.components, v);
+  }
   s << "      </PointData>\n    </Piece>\n  </ImageData>\n</VTKFile>\n";
   return s.str();
 }

@@ -14,6 +14,11 @@ inline int max_threads() {
   return omp_get_max_threads();
 }
 
+/// The calling thread's index in its parallel loop, 0 .. max_threads() - 1 (0 outside a loop).
+inline int thread_index() {
+  return omp_get_thread_num();
+}
+
 /// fn(i) for every i in [0, n), the range split evenly between the threads.
 template <class I, class Fn>
 void for_each(I n, Fn&& fn) {

@@ -35,8 +35,7 @@ struct DepositLanes {
 /// grid, the lanes a `What` pass deposits, and zero them for the next bin. A node vector V may hold
 /// two records side by side (mls_lanes' pairs): their sum, the first half's plus the second's, is added.
 template <int D, Deposit What, bool Body, class V>
-void add_local_grid(const typename grid::ParticleBlocks<D>::Bin& bin, const NodeBox<D>& box, std::vector<V>& acc,
-                    grid::Grid<D>& g) {
+void add_local_grid(const typename grid::ParticleBlocks<D>::Bin& bin, const NodeBox<D>& box, V* acc, grid::Grid<D>& g) {
   using Ln = DepositLanes<D, Body>;
   constexpr int halves = static_cast<int>(sizeof(V) / (sizeof(Real) * Ln::count));
   static_assert(halves == 1 || halves == 2);

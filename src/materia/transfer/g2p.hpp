@@ -29,8 +29,8 @@ inline constexpr std::size_t g2p_chunk = 64;
 
 /// Nothing more to do for a bin after its G2P.
 struct NoBinWork {
-  template <class Bin>
-  void operator()(const Bin&, std::size_t, std::size_t) const {}
+  template <class... A>
+  void operator()(const A&...) const {}
 };
 
 /// Nothing to do with a chunk after g2p_velocity.
@@ -47,9 +47,10 @@ struct NoPrefetch {
 /// For every bin in parallel: copy the grid velocities the bin reaches (the nodes its P2G reached, when
 /// blocks.reached holds them) into the thread's local grid
 /// (lanes 0..D-1 velocity_new, with `old_velocity` lanes D..2D-1 velocity), then for each of its
-/// particles form the StencilSums and call body(i, k, sums, d0) (k = j - j0, the particle's place in
-/// its chunk; d0 = x_base - x_p): each call may write particle i only; after each chunk of the bin's
-/// particles order[j0 .. j1) (at most g2p_chunk of them), after(bin, j0, j1),
+/// particles form the StencilSums and call body(i, k, sums, d0, chunk) (k = j - j0, the particle's
+/// place in its chunk; d0 = x_base - x_p; chunk the thread's g2p_chunk matrices for the chunk's
+/// velocity gradients): each call may write particle i and chunk[k] only; after each chunk of the
+/// bin's particles order[j0 .. j1) (at most g2p_chunk of them), after(bin, j0, j1, chunk),
 /// which may write those particles (work fused into the pass while they are in cache). After
 /// body(i), prefetch(i) may ask for the records of particle i that after() will touch: they then
 /// arrive while the rest of the chunk is summed (core/prefetch.hpp). A CPDI domain too large for its
@@ -68,8 +69,10 @@ void for_each_particle_sums(const grid::Grid<D>& g, const grid::ParticleBlocks<D
   using V = Lanes<L>;
   constexpr auto& offsets = StencilOffsets<D, S::width>::local;
   const std::size_t failed = grid::for_each_bin(blocks, [&](std::size_t q) {
-    static thread_local std::vector<V> lg;
-    ensure_size(lg, LocalGrid<D>::size);
+    struct Velocities;
+    struct ChunkGradients;
+    V* const lg = blocks.scratch.template get<Velocities, V>(LocalGrid<D>::size);
+    Mat<D>* const chunk = blocks.scratch.template get<ChunkGradients, Mat<D>>(g2p_chunk);
     const auto& bin = blocks.bins[q];
     auto copy = [&](int kk, std::ptrdiff_t s) {
       if (s < 0) return;  // a block outside the grid: no stencil reaches it
@@ -100,8 +103,10 @@ void for_each_particle_sums(const grid::Grid<D>& g, const grid::ParticleBlocks<D
       constexpr std::size_t max_groups = g2p_chunk;
       constexpr int W = S::width;
       using Out = GroupSumsOut<D, U, D>;
-      static thread_local std::vector<GroupPositions<D>> positions(max_groups);
-      static thread_local std::vector<Out> out(max_groups);
+      struct Positions;
+      struct Sums;
+      GroupPositions<D>* const positions = blocks.scratch.template get<Positions, GroupPositions<D>>(max_groups);
+      Out* const out = blocks.scratch.template get<Sums, Out>(max_groups);
       const Real inv_h = Real(1) / g.geometry.cell_size;
       for (std::size_t j0 = bin.begin; j0 < bin.end; j0 += g2p_chunk) {
         const std::size_t j1 = std::min(bin.end, j0 + g2p_chunk);
@@ -152,7 +157,7 @@ void for_each_particle_sums(const grid::Grid<D>& g, const grid::ParticleBlocks<D
             for (int o = 0; o < W; ++o) gw.dw[a][o] *= inv_h;
           }
           GroupLanes s0[U], moment[D][D], gradient[D][D];
-          const Lanes<L>* at = lg.data() + LocalGrid<D>::index(base[q], corner);
+          const Lanes<L>* at = lg + LocalGrid<D>::index(base[q], corner);
           if (split[q] < size[q]) {
             GroupWeights<D, W, W + 1> pw;
             pair_weights<D, W>(gw, split[q], pw);
@@ -182,11 +187,11 @@ void for_each_particle_sums(const grid::Grid<D>& g, const grid::ParticleBlocks<D
                 if constexpr (Moments) sums.moment[b][F + r] = o.moment[b][r][l];
                 if constexpr (Gradients) sums.gradient[b][F + r] = o.gradient[b][r][l];
               }
-            body(i, j - j0, sums, xb - p.position[i]);
+            body(i, j - j0, sums, xb - p.position[i], chunk);
             prefetch(i);
           }
         }
-        after(bin, j0, j1);
+        after(bin, j0, j1, chunk);
       }
       return bad;
     }
@@ -199,7 +204,7 @@ void for_each_particle_sums(const grid::Grid<D>& g, const grid::ParticleBlocks<D
           bad = std::min(bad, i);
           continue;
         }
-        const V* const at = lg.data() + LocalGrid<D>::index(wt.base, corner);
+        const V* const at = lg + LocalGrid<D>::index(wt.base, corner);
         StencilSums<D, L> sums;
         if constexpr (shape::is_tensor_product<S>) {
           separable_sums<D, S, L, Moments, Gradients>(wt, at, sums.s0, sums.moment, sums.gradient);
@@ -216,10 +221,10 @@ void for_each_particle_sums(const grid::Grid<D>& g, const grid::ParticleBlocks<D
                                                       for (int b = 0; b < D; ++b) sums.gradient[b] += gw[b] * r;
                                                   });
         }
-        body(i, j - j0, sums, g.geometry.node_position(wt.base) - p.position[i]);
+        body(i, j - j0, sums, g.geometry.node_position(wt.base) - p.position[i], chunk);
         prefetch(i);
       }
-      if (bad == no_failure) after(bin, j0, j1);
+      if (bad == no_failure) after(bin, j0, j1, chunk);
     }
     return bad;
   });
@@ -265,10 +270,6 @@ void g2p_velocity_kernel(const grid::Grid<D>& g, const grid::ParticleBlocks<D>& 
                          Real flip_ratio, Real dt, Advect advect, After&& after, Prefetch&& prefetch) {
   constexpr bool mls = uses_mls_gradient<S, T>;
   constexpr bool hand_gradient = !mls && !std::is_same_v<std::remove_cvref_t<After>, NoChunkWork>;
-  auto chunk_gradients = []() -> Mat<D>* {
-    static thread_local std::array<Mat<D>, g2p_chunk> l;
-    return l.data();
-  };
   constexpr bool moment = is_affine(T) && HasConstantInertia<S>;  // C_p from sum w v (x_i - x_p)^T
   constexpr bool flip = T == Transfer::flip;
   constexpr int L = lane_count(flip ? 2 * D : D);
@@ -277,7 +278,8 @@ void g2p_velocity_kernel(const grid::Grid<D>& g, const grid::ParticleBlocks<D>& 
   // every particle (the body reads h through its closure).
   [[maybe_unused]] Real inv_inertia = 0;
   if constexpr (moment) inv_inertia = Real(1) / (S::inertia * h * h);
-  auto body = [&](std::size_t i, [[maybe_unused]] std::size_t k, const StencilSums<D, L>& s, const Vec<D>& d0) {
+  auto body = [&](std::size_t i, [[maybe_unused]] std::size_t k, const StencilSums<D, L>& s, const Vec<D>& d0,
+                  [[maybe_unused]] Mat<D>* chunk) {
     Vec<D> v_pic;
     for (int r = 0; r < D; ++r) v_pic[r] = s.s0[r];
     if constexpr (flip) {
@@ -287,19 +289,19 @@ void g2p_velocity_kernel(const grid::Grid<D>& g, const grid::ParticleBlocks<D>& 
     } else {
       p.velocity[i] = v_pic;
     }
-    if constexpr (hand_gradient) chunk_gradients()[k] = gradient_sum<D, L>(s, 0);
+    if constexpr (hand_gradient) chunk[k] = gradient_sum<D, L>(s, 0);
     if constexpr (is_affine(T)) {
       if constexpr (moment)
         p.affine[i] = inv_inertia * first_moment<D, L>(s, d0, h, 0);
       else if constexpr (hand_gradient)
-        p.affine[i] = chunk_gradients()[k];  // C_p = L_p, formed once
+        p.affine[i] = chunk[k];  // C_p = L_p, formed once
       else
         p.affine[i] = gradient_sum<D, L>(s, 0);
     }
     if (advect == Advect::position) p.position[i] += dt * v_pic;
   };
-  auto chunk_work = [&](const auto& bin, std::size_t j0, std::size_t j1) {
-    after(bin, j0, j1, hand_gradient ? static_cast<const Mat<D>*>(chunk_gradients()) : nullptr);
+  auto chunk_work = [&](const auto& bin, std::size_t j0, std::size_t j1, const Mat<D>* chunk) {
+    after(bin, j0, j1, hand_gradient ? chunk : nullptr);
   };
   for_each_particle_sums<D, S, L, moment, !mls, flip ? 2 * D : D, 0>(g, blocks, p, flip, body, chunk_work, prefetch);
 }
@@ -327,7 +329,7 @@ void g2p_velocity_gradient_kernel(const grid::Grid<D>& g, const grid::ParticleBl
   const Real h = g.geometry.cell_size;
   [[maybe_unused]] Real inv_inertia = 0;  // 1 / (D_p h^2), formed once (see g2p_velocity_kernel)
   if constexpr (mls) inv_inertia = Real(1) / (S::inertia * h * h);
-  auto body = [&](std::size_t i, std::size_t, const StencilSums<D, L>& s, const Vec<D>& d0) {
+  auto body = [&](std::size_t i, std::size_t, const StencilSums<D, L>& s, const Vec<D>& d0, Mat<D>*) {
     if constexpr (mls)
       p.velocity_gradient[i] = inv_inertia * first_moment<D, L>(s, d0, h, D);
     else

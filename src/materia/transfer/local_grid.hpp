@@ -11,11 +11,9 @@
 
 namespace materia::transfer {
 
-/// Size (and zero) a thread's local grid.
-template <class T>
-inline void ensure_size(std::vector<T>& v, int n) {
-  if (v.size() != static_cast<std::size_t>(n)) v.assign(static_cast<std::size_t>(n), T{});
-}
+/// The scratch buffer (parallel::Scratch) of the P2G passes' local grids, which every pass leaves
+/// zero after its bin.
+struct LocalGridTag;
 
 template <int D>
 struct LocalGrid {

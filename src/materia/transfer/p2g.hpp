@@ -97,8 +97,7 @@ void p2g_kernel(const particles::ParticleSet<D>& p, grid::ParticleBlocks<D>& blo
   if constexpr (mls) mls_force_factor = Real(-1) / (S::inertia * h * h);
   blocks.reached.resize(blocks.bins.size());
   const std::size_t failed = grid::for_each_bin_by_colour(blocks, [&](std::size_t q) {
-    static thread_local std::vector<V> acc;
-    ensure_size(acc, LocalGrid<D>::size);
+    V* const acc = blocks.scratch.template get<LocalGridTag, V>(LocalGrid<D>::size);  // zero between bins
     const auto& bin = blocks.bins[q];
     const auto corner = LocalGrid<D>::corner(bin.coord);
     NodeBox<D> box;
@@ -119,7 +118,7 @@ void p2g_kernel(const particles::ParticleSet<D>& p, grid::ParticleBlocks<D>& blo
         continue;
       }
       box.add(wt.base, corner, W);
-      V* const at = acc.data() + LocalGrid<D>::index(wt.base, corner);
+      V* const at = acc + LocalGrid<D>::index(wt.base, corner);
       const Vec<D> d0 = g.geometry.node_position(wt.base) - p.position[i];
       const Real m = p.mass[i];
       // u_0 and the record-layout columns A_a of the affine terms (lanes of momentum: m C(:, a);

@@ -124,9 +124,9 @@ void p2g(const particles::ParticleSet<3>& p, grid::ParticleBlocks<3>& blocks, gr
   for (int a = 0; a < 3; ++a) slope[a] = factor_slope[a] * inv_h;  // dw/dx of the factors (1/m)
   blocks.reached.resize(blocks.bins.size());
   grid::for_each_bin_by_colour(blocks, [&](std::size_t q) {
-    static thread_local std::vector<V> local;
-    static thread_local ChunkTerms terms;
-    ensure_size(local, LocalGrid<3>::size);
+    struct Terms;
+    V* const local = blocks.scratch.template get<LocalGridTag, V>(LocalGrid<3>::size);  // zero between bins
+    ChunkTerms& terms = *blocks.scratch.template get<Terms, ChunkTerms>(1);
     const auto& bin = blocks.bins[q];
     const auto corner = LocalGrid<3>::corner(bin.coord);
     NodeBox<3> box;
@@ -134,7 +134,7 @@ void p2g(const particles::ParticleSet<3>& p, grid::ParticleBlocks<3>& blocks, gr
     int current = -1;
     auto flush = [&]() {
       if (current < 0) return;
-      add_to_records<R>(acc, local.data(), current);
+      add_to_records<R>(acc, local, current);
       box.add(local_coordinates(current), {0, 0, 0}, 2);
       for (auto& a : acc) a = Lanes8{};
     };

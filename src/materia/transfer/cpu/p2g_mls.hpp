@@ -147,9 +147,9 @@ void p2g(const particles::ParticleSet<3>& p, grid::ParticleBlocks<3>& blocks, gr
   const Real force_factor = Real(-1) / (S::inertia * h * h);
   blocks.reached.resize(blocks.bins.size());
   grid::for_each_bin_by_colour(blocks, [&](std::size_t q) {
-    static thread_local std::vector<V> local;
-    static thread_local ChunkSetup setup;
-    ensure_size(local, LocalGrid<3>::size);
+    struct Setup;
+    V* const local = blocks.scratch.template get<LocalGridTag, V>(LocalGrid<3>::size);  // zero between bins
+    ChunkSetup& setup = *blocks.scratch.template get<Setup, ChunkSetup>(1);
     const auto& bin = blocks.bins[q];
     const auto corner = LocalGrid<3>::corner(bin.coord);
     NodeBox<3> box;
@@ -169,7 +169,7 @@ void p2g(const particles::ParticleSet<3>& p, grid::ParticleBlocks<3>& blocks, gr
         }
         if constexpr (Pairs) {
           const bool two = k + 1 < n && setup.cell[k + 1] == cell;
-          scatter_pair(setup, k, two, local.data() + cell, h);
+          scatter_pair(setup, k, two, local + cell, h);
           k += two ? 1 : 0;
         } else {
           shape::Weights<3, S> wt;
@@ -178,7 +178,7 @@ void p2g(const particles::ParticleSet<3>& p, grid::ParticleBlocks<3>& blocks, gr
           const Lanes8* rec = setup.record[k];
           const V column[3] = {rec[1], rec[2], rec[3]};
           const V none[3]{};
-          separable_scatter<3, S, 8, true, false>(wt, local.data() + cell, Real(1), rec[0], V{}, column, none, h);
+          separable_scatter<3, S, 8, true, false>(wt, local + cell, Real(1), rec[0], V{}, column, none, h);
         }
       }
     }
