@@ -21,9 +21,11 @@ MemoryEstimate estimate_memory(const scene::Scene& s) {
   const auto cells = s.cells();
   double nodes = 1;
   for (int a = 0; a < D; ++a) nodes *= cells[static_cast<std::size_t>(a)] + 1.0 + 2 * grid::ghost_layers;
-  const double block_bytes = D == 1   ? grid::Grid<1>::bytes_per_block()
-                             : D == 2 ? grid::Grid<2>::bytes_per_block()
-                                      : grid::Grid<3>::bytes_per_block();
+  std::size_t node_reals = 0;  // the models' node columns (materials::NodeField)
+  for (const auto& f : scene::node_fields_of(s.materials)) node_reals += static_cast<std::size_t>(f.components);
+  const double block_bytes = D == 1   ? grid::Grid<1>::bytes_per_block(node_reals)
+                             : D == 2 ? grid::Grid<2>::bytes_per_block(node_reals)
+                                      : grid::Grid<3>::bytes_per_block(node_reals);
   double history_bytes = 0;  // the models' state columns (materials/model.hpp)
   for (const auto& f : scene::state_fields_of(s.materials)) history_bytes += f.components * double(sizeof(Real));
   const double particle_bytes = (D == 1   ? particles::ParticleSet<1>::bytes_per_particle()

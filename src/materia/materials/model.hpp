@@ -20,6 +20,15 @@ struct StateField {
   bool output = true;
 };
 
+/// A grid node field a model needs (for example a temperature carried to the nodes for heat
+/// conduction): grid::Grid::columns holds it under its name (models that share a name share the
+/// column), zeroed each step when `summed` (P2G adds into it), and the grid image writes it.
+struct NodeField {
+  std::string_view name, unit, meaning;
+  int components = 1;
+  bool summed = true;
+};
+
 /// The State of a model without history.
 struct NoState {};
 
@@ -43,6 +52,15 @@ template <class Model>
 constexpr std::span<const StateField> state_fields() {
   if constexpr (requires { Model::state_fields; })
     return std::span<const StateField>(Model::state_fields);
+  else
+    return {};
+}
+
+/// A model's node fields (none unless it declares `node_fields`).
+template <class Model>
+constexpr std::span<const NodeField> node_fields() {
+  if constexpr (requires { Model::node_fields; })
+    return std::span<const NodeField>(Model::node_fields);
   else
     return {};
 }
@@ -103,6 +121,14 @@ template <class Model>
 constexpr auto state_field_array() {
   constexpr auto f = state_fields<Model>();
   std::array<StateField, f.size()> out{};
+  for (std::size_t i = 0; i < f.size(); ++i) out[i] = f[i];
+  return out;
+}
+/// A model's node fields as an array of fixed size (for join).
+template <class Model>
+constexpr auto node_field_array() {
+  constexpr auto f = node_fields<Model>();
+  std::array<NodeField, f.size()> out{};
   for (std::size_t i = 0; i < f.size(); ++i) out[i] = f[i];
   return out;
 }

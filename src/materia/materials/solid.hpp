@@ -43,6 +43,7 @@ struct Solid {
 
   using State = JoinedState<materials::State<Eos>, materials::State<Strength>>;
   static constexpr auto state_fields = join(state_field_array<Eos>(), state_field_array<Strength>());
+  static constexpr auto node_fields = join(node_field_array<Eos>(), node_field_array<Strength>());
 
   template <int D>
   static void update(const Params& p, Real dt, PointState<D>& s, State& st) {

@@ -104,9 +104,39 @@ struct ParticleSet {
     return b;
   }
 
-  /// Bytes held per particle (for the memory estimate), without the optional domain and L.
-  static constexpr std::size_t bytes_per_particle() {
-    return sizeof(Index) + 2 * sizeof(std::int32_t) + 4 * sizeof(Real) + 3 * sizeof(Vec<D>) + 3 * sizeof(Mat<D>);
+  /// Whether an array of for_each_array is optional (stored only for some scenes).
+  enum class Stored { always, optional };
+
+  /// fn(name, array, stored) for every fixed per-particle array, and then the models' columns are
+  /// theirs (columns): the one list that permute and the memory accounting read.
+  template <class Fn>
+  void for_each_array(Fn&& fn) {
+    fn("id", id, Stored::always);
+    fn("body", body, Stored::always);
+    fn("material", material, Stored::always);
+    fn("mass", mass, Stored::always);
+    fn("volume0", volume0, Stored::always);
+    fn("position", position, Stored::always);
+    fn("position0", position0, Stored::always);
+    fn("velocity", velocity, Stored::always);
+    fn("affine", affine, Stored::always);
+    fn("velocity_gradient", velocity_gradient, Stored::optional);
+    fn("deformation", deformation, Stored::always);
+    fn("stress", stress, Stored::always);
+    fn("domain0", domain0, Stored::optional);
+    fn("body_force", body_force, Stored::optional);
+    fn("strain_energy", strain_energy, Stored::always);
+    fn("dissipated_energy", dissipated_energy, Stored::always);
+  }
+
+  /// Bytes held per particle by the arrays always stored (for the memory estimate).
+  static std::size_t bytes_per_particle() {
+    std::size_t b = 0;
+    ParticleSet p;
+    p.for_each_array([&](const char*, auto& v, Stored stored) {
+      if (stored == Stored::always) b += sizeof(typename std::remove_reference_t<decltype(v)>::value_type);
+    });
+    return b;
   }
 
   /// Reorder every array: new particle j is old particle order[j] (a permutation): a parallel
@@ -141,9 +171,7 @@ struct ParticleSet {
       if (v.size() != order.size() || v.empty()) return;  // an optional array that is not stored
       gather(v.data(), std::integral_constant<std::size_t, sizeof(T)>{});
     };
-    apply(id), apply(body), apply(material), apply(mass), apply(volume0), apply(position), apply(position0);
-    apply(velocity), apply(affine), apply(velocity_gradient), apply(deformation), apply(stress), apply(domain0);
-    apply(body_force), apply(strain_energy), apply(dissipated_energy);
+    for_each_array([&](const char*, auto& v, Stored) { apply(v); });
     for (Column& c : columns)
       if (!order.empty() && c.values.size() == order.size() * static_cast<std::size_t>(c.components))
         gather(c.values.data(), static_cast<std::size_t>(c.components) * sizeof(Real));

@@ -297,6 +297,9 @@ std::unique_ptr<solver::Simulation<D>> build_simulation(const Scene& s) {
   // The models' history, a zero column per state field (materials/model.hpp).
   for (const auto& f : state_fields_of(s.materials)) sim->particles.add_column(f.name, f.components);
   build_fields(s, *sim);
+  // The models' node fields, a column of every field's grid (materials/model.hpp).
+  for (const auto& f : node_fields_of(s.materials))
+    for (auto& field : sim->fields) field.grid.add_column(std::string(f.name), f.components, f.summed);
   if constexpr (D == 3) build_obstacles(s, *sim);
   sim->groups = solver::group_by_material(*sim);
   sim->base_shift = with_shape(s.shape, []<class S>() { return S::base_shift; });

@@ -199,6 +199,19 @@ std::vector<materials::StateField> state_fields_of(const std::vector<materials::
   return out;
 }
 
+std::vector<materials::NodeField> node_fields_of(const std::vector<materials::Material>& materials) {
+  std::vector<materials::NodeField> out;
+  for (const auto& m : materials)
+    std::visit(
+        [&](const auto& p) {
+          using M = typename mm::ModelOf<std::decay_t<decltype(p)>>::type;
+          for (const auto& f : mm::node_fields<M>())
+            if (std::none_of(out.begin(), out.end(), [&](const auto& o) { return o.name == f.name; })) out.push_back(f);
+        },
+        m.params);
+  return out;
+}
+
 std::vector<std::string> state_output_names() {
   std::vector<std::string> names;
   mm::for_each_type(mm::Models{}, [&](auto t) {

@@ -30,6 +30,8 @@ materials::Material parse_material(toml::table& t, const std::string& file, int 
 
 /// The history fields of the given materials' models, each name once (the particle columns of a run).
 std::vector<materials::StateField> state_fields_of(const std::vector<materials::Material>& materials);
+/// The grid node fields the scene's models need (materials::NodeField), each name once.
+std::vector<materials::NodeField> node_fields_of(const std::vector<materials::Material>& materials);
 
 /// Every history field that some registered model writes to output (what output.fields may name).
 std::vector<std::string> state_output_names();

@@ -1,5 +1,6 @@
 // The exchanges of a distributed run, at their places in the step. A run on one process owns every
-// grid block and every particle, so each is a no-op here; the MPI issue fills them in
+// grid block (grid::Grid::role is BlockRole::owned for every slot) and every particle, so each is a
+// no-op here; the MPI issue fills them in
 // (../shared/reference/mpi-design-brief.md, DESIGN-NOTES.md: the grid block is the unit).
 #pragma once
 #include "materia/solver/simulation.hpp"
