@@ -67,6 +67,7 @@ set(MATERIA_SOURCES
   src/materia/io/output_directory.cpp
   src/materia/app/console.cpp
   src/materia/app/memory.cpp
+  src/materia/app/run_bounds.cpp
   src/materia/app/list.cpp
   src/materia/app/bench.cpp
   src/materia/app/run_1d.cpp

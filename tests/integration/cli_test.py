@@ -221,15 +221,25 @@ def case_output_directory(tmp):
     scene = write(os.path.join(tmp, "scene.toml"), scene_2d())
     out = os.path.join(tmp, "out")
     os.makedirs(out)
-    write(os.path.join(out, "notes.txt"), "the user's own file")
+    # The user's own files, some with the extensions materia writes, and a stale frame of an earlier
+    # run (particles_000099.vtu) that --overwrite must remove so that no old frame is left behind.
+    mine = ["notes.txt", "mydata.vtu", "notes.pvd", "particles_final.vtu", "energy.csv.bak"]
+    for name in mine:
+        write(os.path.join(out, name), "the user's own file")
+    write(os.path.join(out, "particles_000099.vtu"), "a frame of an earlier run")
     code, _, err = run(["run", scene, "--output", out, "--steps", "3", "--quiet"])
     check(code == 2, "a non-empty output directory was not refused (exit %d)" % code)
     check("--overwrite" in err, "the refusal does not mention --overwrite: %r" % err)
-    check(sorted(os.listdir(out)) == ["notes.txt"], "a refused run changed the directory: %s" % os.listdir(out))
-    code, _, err = run(["run", scene, "--output", out, "--steps", "3", "--quiet", "--overwrite"])
+    check(sorted(os.listdir(out)) == sorted(mine + ["particles_000099.vtu"]),
+          "a refused run changed the directory: %s" % os.listdir(out))
+    code, _, err = run(["run", scene, "--output", out, "--steps", "3", "--overwrite"])
     check(code == 0, "--overwrite was refused (exit %d): %s" % (code, err))
     check(os.path.isfile(os.path.join(out, "run.json")), "no run.json after --overwrite")
-    check(os.path.isfile(os.path.join(out, "notes.txt")), "--overwrite removed a file that is not a result")
+    for name in mine:
+        check(os.path.isfile(os.path.join(out, name)), "--overwrite removed the user's %s" % name)
+    check(not os.path.exists(os.path.join(out, "particles_000099.vtu")), "--overwrite left a stale frame")
+    check("replaced 1 result files" in err and "kept 5 entries" in err and "mydata.vtu" in err,
+          "--overwrite does not say what it replaced and kept: %r" % err)
     check_output_valid(out)
     # An empty existing directory is fine without --overwrite.
     empty = os.path.join(tmp, "empty")
@@ -684,7 +694,9 @@ def case_particle_leaves_grid(tmp):
 
 
 def case_sigterm(tmp):
-    scene = write(os.path.join(tmp, "scene.toml"), scene_2d(end_time=1000.0, cell_size=0.02, every=0.002))
+    # 5e5 frames to the end: past the default limits.frames, raised here (the run is stopped early).
+    scene = write(os.path.join(tmp, "scene.toml"),
+                  scene_2d(end_time=1000.0, cell_size=0.02, every=0.002) + "\n[limits]\nframes = 1e6\n")
     out = os.path.join(tmp, "out")
     p = subprocess.Popen([MATERIA, "run", scene, "--output", out, "--quiet", "--threads", "1"],
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -852,6 +864,76 @@ def case_grid_too_large(tmp):
     mib = re.search(r"memory estimate:\s+([0-9.]+) MiB", text_out)
     check(mib is not None and float(mib.group(1)) < 200, "the estimate is not sparse: %r" % text_out)
     check(time.time() - start < 10, "check took %.1f s" % (time.time() - start))
+
+
+def refused(tmp, name, text, fragments, timeout=20):
+    """`check` and `run` of the scene `text` exit 2 at once with every fragment in the message, and
+    the run writes nothing."""
+    scene = write(os.path.join(tmp, name + ".toml"), text)
+    out = os.path.join(tmp, name + "_out")
+    for cmd in (["check", scene], ["run", scene, "--output", out, "--quiet", "--steps", "5"]):
+        start = time.time()
+        try:
+            code, _, err = run(cmd, timeout=timeout)
+        except subprocess.TimeoutExpired:
+            raise Failure("%s: %s did not end within %d s" % (name, cmd[0], timeout))
+        check(code == 2, "%s: %s exit %d, expected 2 (stderr %r)" % (name, cmd[0], code, err.strip()[:300]))
+        for f in fragments:
+            check(f in err, "%s: %s message lacks %r: %r" % (name, cmd[0], f, err.strip()[:400]))
+        check(time.time() - start < 10, "%s: the refusal took %.1f s" % (name, time.time() - start))
+    check(not os.path.exists(out), "%s: a refused run created its output directory" % name)
+
+
+def case_runaway(tmp):
+    # Scenes that would never end or would write without end are refused before anything runs.
+    base = scene_2d(every=0.01)
+    refused(tmp, "energy_every", base + "energy_every = 1e-300\n", ["energy_every", "limits.energy_rows"])
+    refused(tmp, "every", base.replace("every = 0.01", "every = 1e-15"), ["[output] every", "limits.frames"])
+    stiff = base.replace("youngs_modulus = 1.0e6", "youngs_modulus = 1.0e300").replace(
+        "density = 1000.0", "density = 1.0e-300")
+    refused(tmp, "stiff", stiff, ["time_step"])
+    light = base.replace("density = 1000.0", "density = 1.0e-300")
+    refused(tmp, "light", light, ["limits.steps", "density"])
+    # A bound the user lowers applies; one they raise lets the scene run.
+    refused(tmp, "lowered", base + "\n[limits]\nsteps = 100\n", ["limits.steps = 100"])
+    light = base.replace("density = 1000.0", "density = 1.0e-9")  # about 2.5e9 steps
+    refused(tmp, "light_default", light, ["limits.steps = 1e+08"])
+    scene = write(os.path.join(tmp, "raised.toml"), light + "\n[limits]\nsteps = 1e10\n")
+    code, _, err = run(["check", scene], timeout=20)
+    check(code == 0, "a raised limits.steps was not honoured: exit %d: %s" % (code, err.strip()[:300]))
+    # Every body rigid and at rest: no signal speed, no time step from the CFL condition.
+    rigid = base.replace('velocity = [', 'rigid = "fixed"\nvelocity = [').replace(
+        '"0.5 * (Y - 0.3)", "-0.5 * (X - 0.5)"', '"0.0", "0.0"')
+    rigid = rigid.replace("[[body]]", "[contact]\n\n[[body]]", 1)
+    refused(tmp, "rigid", rigid, ["cannot advance", "fixed"])
+    fixed = rigid.replace('scheme = "usl"', 'scheme = "usl"\ntime_step = { fixed = 1e-3 }')
+    scene = write(os.path.join(tmp, "rigid_fixed.toml"), fixed)
+    code, _, err = run(["run", scene, "--output", os.path.join(tmp, "rigid_out"), "--quiet", "--steps", "5"],
+                       timeout=30)
+    check(code == 0, "a rigid-only scene with a fixed step: exit %d: %s" % (code, err.strip()[:300]))
+
+
+def case_sigint_setup(tmp):
+    # SIGINT during the set-up (seeding about 4e6 particles) ends the process within a second.
+    text = scene_3d_domain(2.0, 0.0125, 1.6, "center = [1.8, 1.8, 1.8], radius = 0.1")
+    scene = write(os.path.join(tmp, "scene.toml"), text)
+    out = os.path.join(tmp, "out")
+    p = subprocess.Popen([MATERIA, "run", scene, "--output", out, "--quiet"], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    try:
+        time.sleep(0.5)
+        check(p.poll() is None, "the set-up ended within 0.5 s (exit %s): make the scene larger" % p.returncode)
+        p.send_signal(signal.SIGINT)
+        start = time.time()
+        p.communicate(timeout=10)
+        waited = time.time() - start
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.wait()
+    check(p.returncode == 128 + signal.SIGINT, "SIGINT in set-up: exit %d, expected %d" % (p.returncode,
+                                                                                       128 + signal.SIGINT))
+    check(waited < 1.0, "SIGINT in set-up took %.2f s to end the process" % waited)
 
 
 CASES = {name[5:]: fn for name, fn in sorted(globals().items()) if name.startswith("case_")}

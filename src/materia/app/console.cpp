@@ -1,7 +1,9 @@
 // Signals, clocks and build facts.
 #include "materia/app/console.hpp"
 
+#include <unistd.h>
 #include <chrono>
+
 #include <csignal>
 #include <cstdio>
 
@@ -12,10 +14,20 @@ namespace materia::app {
 std::atomic<int> stop_signal{0};
 
 namespace {
+std::atomic<bool> graceful{false};
+
+/// Before the run loop (set-up, the first files) a signal ends the process at once: nothing a user
+/// needs is written yet. In the loop the first signal asks for a clean stop at the end of the step
+/// (the final frame, run.json); a second one ends the process at once.
 void on_signal(int sig) {  // C++ linkage: one handler per precision build
+  if (!graceful.load() || stop_signal.load() != 0) _exit(128 + sig);
   stop_signal.store(sig);
 }
 }  // namespace
+
+void stop_at_end_of_step() {
+  graceful.store(true);
+}
 
 void install_signal_handlers() {
   std::signal(SIGINT, on_signal);

@@ -7,7 +7,10 @@ namespace materia::app {
 
 /// Set by SIGINT / SIGTERM: the run stops at the end of the current step.
 extern std::atomic<int> stop_signal;
+/// SIGINT and SIGTERM end the process at once (exit 128 + signal) until stop_at_end_of_step() is
+/// called; from then on the first one sets stop_signal, which the run loop reads after every step.
 void install_signal_handlers();
+void stop_at_end_of_step();
 
 /// Seconds since an arbitrary start (monotonic).
 double wall_seconds();

@@ -13,6 +13,7 @@
 #include "materia/app/console.hpp"
 #include "materia/app/memory.hpp"
 #include "materia/app/options.hpp"
+#include "materia/app/run_bounds.hpp"
 #include "materia/core/error.hpp"
 #include "materia/io/output_directory.hpp"
 #include "materia/io/vti_writer.hpp"
@@ -46,8 +47,13 @@ struct EventClock {
   long count = 1;    ///< index k of the next event, at t_k = k * every (no accumulated round-off)
   double next() const { return static_cast<double>(count) * every; }
   bool due(double t, double tol) const { return every > 0 && t >= next() - tol; }
+  /// The next event after t + tol (never a loop over events: an interval far below the step would
+  /// take ages; app/run_bounds.cpp refuses intervals that give too many events).
   void advance(double t, double tol) {
-    while (every > 0 && next() <= t + tol) ++count;
+    if (!(every > 0)) return;
+    const double k = std::floor((t + tol) / every) + 1;
+    if (k > static_cast<double>(count)) count = static_cast<long>(std::min(k, 9e18));
+    while (next() <= t + tol) ++count;  // round-off of the division: at most a step or two
   }
 };
 
@@ -118,8 +124,11 @@ int run_loop(const scene::Scene& sc, const RunOptions& o) {
   const double t_setup = wall_seconds();
   auto sim_ptr = scene::build_simulation<D>(sc);
   auto& sim = *sim_ptr;
+  check_run_bounds(sc, solver::stable_time_step(sim),
+                   materials::max_wave_speed(sim.materials, sim.groups, sim.particles));
   io::OutputDirectory out(
       o.output, o.overwrite ? io::OutputDirectory::Existing::overwrite : io::OutputDirectory::Existing::refuse);
+  stop_at_end_of_step();  // from here a signal stops the run cleanly (app/console.hpp)
   const bool tty = isatty(STDERR_FILENO) != 0;
   auto say = [&](const std::string& line) {
     if (!o.quiet) std::fprintf(stderr, "%s%s\n", tty ? "\r\033[K" : "", line.c_str());
@@ -133,6 +142,18 @@ int run_loop(const scene::Scene& sc, const RunOptions& o) {
       << scene::scheme_name(sc.settings.scheme) << ", " << omp_get_max_threads() << " threads) -> " << o.output;
     say(s.str());
     out.log("command: " + o.command_line);
+    auto names = [](const std::vector<std::string>& v) {
+      std::string list;
+      for (std::size_t k = 0; k < v.size() && k < 5; ++k) list += (k ? ", " : "") + v[k];
+      if (v.size() > 5) list += ", and " + std::to_string(v.size() - 5) + " more";
+      return list;
+    };
+    if (!out.replaced().empty())
+      say("--overwrite: replaced " + std::to_string(out.replaced().size()) + " result files of an earlier run (" +
+          names(out.replaced()) + ")");
+    if (!out.kept().empty())
+      say("--overwrite: kept " + std::to_string(out.kept().size()) +
+          " entries materia does not write: " + names(out.kept()));
   }
   auto write_frame = [&] {
     out.write_frame(sim.time, io::particles_vtu(sim.particles, sc.output.fields));
@@ -168,7 +189,7 @@ int run_loop(const scene::Scene& sc, const RunOptions& o) {
         break;
       }
       Real dt = solver::stable_time_step(sim);
-      if (!(dt >= min_dt)) {
+      if (!(dt >= min_dt) || !(dt > 0) || sim.time + double(dt) == sim.time) {
         const auto fast = materials::fastest_particle(sim.materials, sim.groups, sim.particles);
         const std::size_t i = fast.particle;
         std::ostringstream m;
@@ -263,6 +284,7 @@ int check_dimension(const scene::Scene& sc) {
   auto sim = scene::build_simulation<D>(sc);
   const Real dt = solver::stable_time_step(*sim);
   const Real c = materials::max_wave_speed(sim->materials, sim->groups, sim->particles);
+  check_run_bounds(sc, dt, c);
   const MemoryEstimate mem = estimate_memory(sc);
   std::printf("%s: valid scene (format 1)\n", sc.path.c_str());
   if (!sc.title.empty()) std::printf("  title:            %s\n", sc.title.c_str());

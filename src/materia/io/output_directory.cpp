@@ -1,6 +1,7 @@
 // Output directory management.
 #include "materia/io/output_directory.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <sstream>
 
@@ -10,6 +11,19 @@
 namespace materia::io {
 
 namespace fs = std::filesystem;
+
+bool is_result_file(const std::string& name) {
+  const std::string n = name.size() > 4 && name.ends_with(".tmp") ? name.substr(0, name.size() - 4) : name;
+  for (const char* fixed :
+       {"particles.pvd", "grid.pvd", "energy.csv", "contact.csv", "rigid_bodies.csv", "run.json", "log.txt"})
+    if (n == fixed) return true;
+  auto numbered = [&](const std::string& prefix, const std::string& ext) {  // prefix + 6 or more digits + ext
+    if (!n.starts_with(prefix) || !n.ends_with(ext) || n.size() < prefix.size() + 6 + ext.size()) return false;
+    const std::string digits = n.substr(prefix.size(), n.size() - prefix.size() - ext.size());
+    return std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; });
+  };
+  return numbered("particles_", ".vtu") || numbered("grid_", ".vti");
+}
 
 void check_output_directory(const std::string& dir, OutputDirectory::Existing existing) {
   if (!fs::exists(dir)) return;
@@ -26,11 +40,15 @@ OutputDirectory::OutputDirectory(std::string dir, Existing existing) : dir_(std:
   if (existing == Existing::overwrite && fs::exists(dir_)) {
     for (const auto& e : fs::directory_iterator(dir_, ec)) {
       const std::string name = e.path().filename().string();
-      const std::string ext = e.path().extension().string();
-      if (ext == ".vtu" || ext == ".vti" || ext == ".pvd" || ext == ".tmp" || name == "energy.csv" ||
-          name == "contact.csv" || name == "rigid_bodies.csv" || name == "run.json" || name == "log.txt")
+      if (e.is_regular_file() && is_result_file(name)) {
         fs::remove(e.path(), ec);
+        replaced_.push_back(name);
+      } else {
+        kept_.push_back(name);
+      }
     }
+    std::sort(replaced_.begin(), replaced_.end());
+    std::sort(kept_.begin(), kept_.end());
   }
   fs::create_directories(dir_, ec);
   if (ec) throw InputError("--output " + dir_ + ": cannot create the directory: " + ec.message());

@@ -30,6 +30,11 @@ struct RigidRow {
 /// Owns the files of one run. Every file is complete at any moment: frames and the .pvd are written
 /// atomically; energy.csv, contact.csv, rigid_bodies.csv and log.txt are appended a whole line at a
 /// time and flushed.
+/// Whether `name` is a file a materia run writes in its output directory (particles_NNNNNN.vtu,
+/// grid_NNNNNN.vti, the .pvd collections, the .csv tables, run.json, log.txt, or the .tmp of one of
+/// them while it is written): the only files --overwrite removes.
+bool is_result_file(const std::string& name);
+
 class OutputDirectory {
  public:
   /// Creates `dir` (refuses a non-empty one unless overwrite).
@@ -50,11 +55,15 @@ class OutputDirectory {
   void rigid_rows(const std::vector<RigidRow>& rows);
   void log(const std::string& line);
   std::size_t frames() const { return frames_.size(); }
+  /// With --overwrite: the earlier results removed, and the other files left in place (names).
+  const std::vector<std::string>& replaced() const { return replaced_; }
+  const std::vector<std::string>& kept() const { return kept_; }
 
  private:
   void write_pvd(const std::string& name, const std::vector<std::pair<double, std::string>>& frames) const;
   std::string dir_;
   std::vector<std::pair<double, std::string>> frames_, grid_frames_;
+  std::vector<std::string> replaced_, kept_;
   std::FILE* energy_ = nullptr;
   std::FILE* log_ = nullptr;
   std::FILE* contact_ = nullptr;

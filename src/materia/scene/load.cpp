@@ -277,7 +277,7 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   const fs::path dir = fs::path(path).parent_path();
   TableReader top(
       root, path, "",
-      {"format", "title", "simulation", "grid", "material", "body", "load", "contact", "obstacle", "output"});
+      {"format", "title", "simulation", "grid", "material", "body", "load", "contact", "obstacle", "output", "limits"});
   if (!top.has("format")) top.fail("format", "is required: put format = 1 on the first line of the scene");
   if (top.integer("format", 1) != 1) top.fail("format", "must be 1 (this materia reads scene format 1)");
   s.title = top.string("title", "");
@@ -359,7 +359,7 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   if (!root.get("output")) root.insert("output", toml::table{});
   TableReader top2(
       root, path, "",
-      {"format", "title", "simulation", "grid", "material", "body", "load", "contact", "obstacle", "output"});
+      {"format", "title", "simulation", "grid", "material", "body", "load", "contact", "obstacle", "output", "limits"});
   TableReader o(*top2.table("output"), path, "[output]", {"every", "energy_every", "fields", "grid"});
   s.output.every = o.real("every", "s", s.settings.end_time / 10);
   o.non_negative("every", s.output.every);
@@ -391,6 +391,17 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   } else {
     o.fail("fields", "must be \"all\" or a list of field names");
   }
+
+  // Limits (app/run_bounds.cpp refuses a scene past them).
+  if (!root.get("limits")) root.insert("limits", toml::table{});
+  if (!root.get("limits")->is_table()) top2.fail("limits", "must be a table: [limits]");
+  TableReader lim(*root.get("limits")->as_table(), path, "[limits]", {"steps", "frames", "energy_rows"});
+  s.limits.steps = lim.real("steps", "-", s.limits.steps);
+  s.limits.frames = lim.real("frames", "-", s.limits.frames);
+  s.limits.energy_rows = lim.real("energy_rows", "-", s.limits.energy_rows);
+  lim.positive("steps", s.limits.steps);
+  lim.positive("frames", s.limits.frames);
+  lim.positive("energy_rows", s.limits.energy_rows);
 
   std::ostringstream json;
   json << toml::json_formatter{root};

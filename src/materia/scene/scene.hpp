@@ -86,6 +86,14 @@ struct Output {
   bool grid = false;             ///< also write grid fields
 };
 
+/// Bounds past which `check` and `run` refuse a scene (exit 2) unless [limits] raises them: a
+/// mistyped constant or interval should not start a run that never ends or writes without end.
+struct Limits {
+  double steps = 1e8;        ///< time steps to end_time (at the time step of t = 0)
+  double frames = 1e4;       ///< particle files (output.every)
+  double energy_rows = 1e7;  ///< energy.csv rows (output.energy_every)
+};
+
 struct Scene {
   std::string path;  ///< the scene file
   std::string title;
@@ -95,6 +103,7 @@ struct Scene {
   solver::Settings<3> settings;      ///< gravity with unused components 0
   std::vector<Real> origin, size;
   Real cell_size = 0;
+  Limits limits;
   std::array<Wall, 6> walls;
   std::vector<materials::Material> materials;
   std::vector<Body> bodies;
