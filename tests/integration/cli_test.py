@@ -891,7 +891,7 @@ def case_runaway(tmp):
     refused(tmp, "every", base.replace("every = 0.01", "every = 1e-15"), ["[output] every", "limits.frames"])
     stiff = base.replace("youngs_modulus = 1.0e6", "youngs_modulus = 1.0e300").replace(
         "density = 1000.0", "density = 1.0e-300")
-    refused(tmp, "stiff", stiff, ["time_step"])
+    refused(tmp, "stiff", stiff, ["wave speed"])  # c = sqrt(E / rho) overflows
     light = base.replace("density = 1000.0", "density = 1.0e-300")
     refused(tmp, "light", light, ["limits.steps", "density"])
     # A bound the user lowers applies; one they raise lets the scene run.
@@ -911,6 +911,33 @@ def case_runaway(tmp):
     code, _, err = run(["run", scene, "--output", os.path.join(tmp, "rigid_out"), "--quiet", "--steps", "5"],
                        timeout=30)
     check(code == 0, "a rigid-only scene with a fixed step: exit %d: %s" % (code, err.strip()[:300]))
+
+
+def case_non_finite(tmp):
+    # Values that are not finite are bad input, found by `check` with the key's location.
+    base = scene_2d(every=0.01)
+    vel = '"0.5 * (Y - 0.3)", "-0.5 * (X - 0.5)"'
+    refused(tmp, "nan", base.replace(vel, "nan, 0.0"), ["velocity", "finite"])
+    refused(tmp, "inf", base.replace(vel, "inf, 0.0"), ["velocity", "finite"])
+    for k, expr in enumerate(["0/0", "1/0", "1e308*1e308"]):
+        refused(tmp, "const%d" % k, base.replace(vel, '"%s", "0.0"' % expr), ["velocity", expr, "finite"])
+    refused(tmp, "field", base.replace(vel, '"log(X - 0.32)", "0.0"'), ["velocity", "X = (0.3", "finite"])
+    wall = base.replace('y_max = "slip"', 'y_max = { velocity = ["0.0", "sqrt(-1 - t)"] }')
+    refused(tmp, "wall", wall, ["y_max", "sqrt(-1 - t)", "finite"])
+    youngs = base.replace("youngs_modulus = 1.0e6", "youngs_modulus = 1.0e308").replace(
+        "poisson_ratio = 0.3", "poisson_ratio = 0.49")  # lambda = E nu / ((1 + nu)(1 - 2 nu)) overflows
+    refused(tmp, "youngs", youngs, ["wave speed"])
+    kg = base.replace("youngs_modulus = 1.0e6\npoisson_ratio = 0.3", "bulk_modulus = 1.7e308\nshear_modulus = 1.7e308")
+    refused(tmp, "kg", kg, ["wave speed"])
+    points = base.replace('geometry = { box = { min = [0.3, 0.1], max = [0.7, 0.5] } }',
+                          'geometry = { file = "points.csv" }')
+    for name, text in [("inf_volume", "x,y,volume\n0.5,0.3,inf\n"), ("junk", "x,y,volume\n0.5,0.3,0.11abc\n"),
+                       ("bytes", "x,y,volume\n0.5,\x01\x1b[31m\xff,0.1\n")]:
+        with open(os.path.join(tmp, "points.csv"), "w", encoding="latin-1") as f:
+            f.write(text)
+        refused(tmp, name, points, ["points.csv:2", "not a finite number"])
+        code, _, err = run(["check", os.path.join(tmp, name + ".toml")])
+        check("\x1b" not in err and "\x01" not in err, "%s: control characters reach the terminal: %r" % (name, err))
 
 
 def case_sigint_setup(tmp):

@@ -1,5 +1,6 @@
 // The two kinds of failure a user sees: bad input (exit code 2) and a failure during a run (exit 1).
 #pragma once
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 
@@ -17,5 +18,17 @@ class RunError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+/// `text` as a message may quote it: control characters and bytes outside printable ASCII as '?',
+/// and at most `max` characters, with the length of what was left out.
+inline std::string excerpt(const std::string& text, std::size_t max = 80) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size() && i < max; ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    out += c >= 0x20 && c < 0x7f ? static_cast<char>(c) : '?';
+  }
+  if (text.size() > max) out += "... (" + std::to_string(text.size()) + " characters)";
+  return out;
+}
 
 }  // namespace materia

@@ -15,6 +15,16 @@
 
 namespace materia::scene {
 
+/// f(), with a RunError (an expression that gives no finite value) reported as bad input.
+template <class F>
+auto at_setup(F&& f) {
+  try {
+    return f();
+  } catch (const RunError& e) {
+    throw InputError(e.what());
+  }
+}
+
 /// Grid geometry of the scene in dimension D.
 template <int D>
 grid::GridGeometry<D> grid_geometry(const Scene& s) {
@@ -45,7 +55,8 @@ void seed_particles(const Scene& s, solver::Simulation<D>& sim) {
       if constexpr (D > 2) v.Z = x[2];
       v.x = v.X, v.y = v.Y, v.z = v.Z;
       Vec<D> vel;
-      for (int a = 0; a < D; ++a) vel[a] = body.velocity[static_cast<std::size_t>(a)].eval(v);
+      for (int a = 0; a < D; ++a)
+        vel[a] = at_setup([&] { return body.velocity[static_cast<std::size_t>(a)].eval_finite(v); });
       return vel;
     };
     const bool affine = transfer::is_affine(s.settings.transfer);
@@ -213,13 +224,13 @@ void build_fields(const Scene& s, solver::Simulation<D>& sim) {
       ExprVars v;
       v.t = t;
       Vec<D> vel;
-      for (int a = 0; a < D; ++a) vel[a] = bp->rigid_velocity[static_cast<std::size_t>(a)].eval(v);
+      for (int a = 0; a < D; ++a) vel[a] = bp->rigid_velocity[static_cast<std::size_t>(a)].eval_finite(v);
       return vel;
     };
     auto& f = sim.fields[static_cast<std::size_t>(rb.field)];
     f.rigid = static_cast<int>(sim.rigid_bodies.size());
     contact::measure_rigid_body<D>(rb, p, f.begin, f.end);
-    if (!rb.free) rb.velocity = rb.velocity_at(0);
+    if (!rb.free) rb.velocity = at_setup([&] { return rb.velocity_at(0); });
     for (std::size_t k = f.begin; k < f.end; ++k) {
       p.velocity[k] = rb.velocity_at_point(p.position[k]);
       if (!p.affine.empty()) p.affine[k] = Mat<D>{};
@@ -254,7 +265,7 @@ boundary::Walls<D> walls_at(const Scene& s, Real t) {
     w[static_cast<std::size_t>(f)].kind = sw.kind;
     if (sw.kind == boundary::WallKind::velocity)
       for (int a = 0; a < D; ++a)
-        w[static_cast<std::size_t>(f)].velocity[a] = sw.velocity[static_cast<std::size_t>(a)].eval(v);
+        w[static_cast<std::size_t>(f)].velocity[a] = sw.velocity[static_cast<std::size_t>(a)].eval_finite(v);
   }
   return w;
 }
@@ -319,10 +330,16 @@ std::unique_ptr<solver::Simulation<D>> build_simulation(const Scene& s) {
         if constexpr (D > 2) v.z = p.position[i][2], v.Z = p.position0[i][2];
         for (const Load& l : s.loads)
           if (std::find(l.bodies.begin(), l.bodies.end(), p.body[i]) != l.bodies.end())
-            for (int a = 0; a < D; ++a) p.body_force[i][a] += l.body_force[static_cast<std::size_t>(a)].eval(v);
+            for (int a = 0; a < D; ++a) p.body_force[i][a] += l.body_force[static_cast<std::size_t>(a)].eval_finite(v);
       }
     };
   }
+  // The expressions the run evaluates later, at t = 0 now: a value that is not finite is bad input.
+  at_setup([&] {
+    walls_at<D>(s, 0);
+    if (sim->loads) sim->loads(0, sim->particles);
+    return 0;
+  });
   return sim;
 }
 

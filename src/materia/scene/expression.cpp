@@ -3,6 +3,9 @@
 
 #include <muParser.h>
 
+#include <cmath>
+#include <sstream>
+
 #include "materia/core/error.hpp"
 
 namespace materia::scene {
@@ -10,7 +13,7 @@ namespace materia::scene {
 Expression::Expression(Real value) : source_(std::to_string(value)), constant_(value) {}
 
 Expression::Expression(const std::string& source, const std::string& allowed, const std::string& where)
-    : source_(source), allowed_(allowed) {
+    : source_(source), allowed_(allowed), where_(where) {
   compile(where);
 }
 
@@ -41,14 +44,18 @@ void Expression::compile(const std::string& where) {
       if (name == "x" || name == "y" || name == "z") uses_position_ = true;
     }
     if (used.empty()) {
-      constant_ = static_cast<Real>(parser_->Eval());
+      const double value = parser_->Eval();
+      if (!std::isfinite(value))
+        throw InputError(where + ": the expression \"" + excerpt(source_) + "\" evaluates to " + std::to_string(value) +
+                         ", not a finite number");
+      constant_ = static_cast<Real>(value);
       parser_.reset();
       vars_.reset();
     }
   } catch (const mu::Parser::exception_type& e) {
     std::string allowed;
     for (char c : allowed_) allowed += std::string(allowed.empty() ? "" : ", ") + c;
-    throw InputError(where + ": bad expression \"" + source_ + "\": " + e.GetMsg() +
+    throw InputError(where + ": bad expression \"" + excerpt(source_) + "\": " + excerpt(e.GetMsg(), 200) +
                      " (variables allowed here: " + (allowed.empty() ? "none" : allowed) + "; constants pi, e)");
   }
 }
@@ -56,10 +63,11 @@ void Expression::compile(const std::string& where) {
 Expression::Expression(const Expression& o)
     : source_(o.source_),
       allowed_(o.allowed_),
+      where_(o.where_),
       constant_(o.constant_),
       uses_time_(o.uses_time_),
       uses_position_(o.uses_position_) {
-  if (o.parser_) compile("expression");
+  if (o.parser_) compile(where_.empty() ? "expression" : where_);
 }
 
 Expression& Expression::operator=(const Expression& o) {
@@ -75,6 +83,25 @@ Real Expression::eval(const ExprVars& v) const {
   if (!parser_) return constant_;
   *vars_ = v;
   return static_cast<Real>(parser_->Eval());
+}
+
+}  // namespace materia::scene
+
+namespace materia::scene {
+
+Real Expression::eval_finite(const ExprVars& v) const {
+  const Real value = eval(v);
+  if (!std::isfinite(value)) {
+    std::ostringstream m;
+    m.precision(6);
+    m << (where_.empty() ? std::string("expression") : where_) << ": \"" << excerpt(source_) << "\" gives " << value;
+    if (uses_time_) m << " at t = " << v.t << " s";
+    if (allowed_.find_first_of("XYZxyz") != std::string::npos)
+      m << " at X = (" << v.X << ", " << v.Y << ", " << v.Z << "), x = (" << v.x << ", " << v.y << ", " << v.z << ")";
+    m << ", not a finite number";
+    throw RunError(m.str());
+  }
+  return value;
 }
 
 }  // namespace materia::scene

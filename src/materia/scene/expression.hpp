@@ -35,6 +35,11 @@ class Expression {
   ~Expression();
 
   Real eval(const ExprVars& v) const;
+  /// eval, and a RunError naming the key, the expression and the variables when the value is not
+  /// finite (0/0, 1/0, sqrt(-1), an overflow).
+  Real eval_finite(const ExprVars& v) const;
+  /// The key it was read from ("scene.toml:12:5: [[body]] column: velocity[0]"), or empty.
+  const std::string& where() const { return where_; }
   bool is_constant() const { return !parser_; }
   /// True if the value may change with t.
   bool depends_on_time() const { return uses_time_; }
@@ -44,7 +49,7 @@ class Expression {
 
  private:
   void compile(const std::string& where);
-  std::string source_, allowed_;
+  std::string source_, allowed_, where_;
   Real constant_ = 0;
   bool uses_time_ = false, uses_position_ = false;
   std::unique_ptr<ExprVars> vars_;

@@ -169,11 +169,15 @@ void read_points_file(Geometry& g, const TableReader& r, const std::string& name
     std::stringstream ss(line);
     std::string cell;
     while (std::getline(ss, cell, ',')) {
-      try {
-        v.push_back(std::stod(cell));
-      } catch (const std::exception&) {
-        r.fail_at(r.get("file"), p.string() + ":" + std::to_string(lineno) + ": '" + cell + "' is not a number");
-      }
+      // The whole cell must be one finite number (blanks around it allowed): "0.11abc" is refused.
+      const char* begin = cell.c_str();
+      char* end = nullptr;
+      const double value = std::strtod(begin, &end);
+      while (end && (*end == ' ' || *end == '\t' || *end == '\r')) ++end;
+      if (end == begin || !end || *end != '\0' || !std::isfinite(value))
+        r.fail_at(r.get("file"),
+                  p.string() + ":" + std::to_string(lineno) + ": '" + excerpt(cell, 40) + "' is not a finite number");
+      v.push_back(static_cast<Real>(value));
     }
     if (static_cast<int>(v.size()) != cols)
       r.fail_at(r.get("file"), p.string() + ":" + std::to_string(lineno) + ": expected " + std::to_string(cols) +

@@ -1,6 +1,11 @@
 // Material catalog and [[material]] parsing, both generated from the model registry.
 #include "materia/scene/material_catalog.hpp"
 
+#include <cmath>
+#include <sstream>
+
+#include "materia/materials/wave_speed.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -183,6 +188,17 @@ materials::Material parse_material(toml::table& t, const std::string& file, int 
     });
   }
   if (!found) head.fail("model", "internal: no registered model for this choice");
+  // The constants must give a finite, positive wave speed at rest (E = 1e308 overflows the Lame
+  // constants; K = G = 1.7e308 the modulus K + 4/3 G).
+  const Real c = dim == 1   ? materials::rest_wave_speed<1>(m)
+                 : dim == 2 ? materials::rest_wave_speed<2>(m)
+                            : materials::rest_wave_speed<3>(m);
+  if (!(std::isfinite(c) && c > 0)) {
+    std::ostringstream msg;
+    msg << "the constants give a wave speed at rest of " << c
+        << " m/s, not a finite positive number (a modulus or a derived constant overflows, or is zero)";
+    head.fail("model", msg.str());
+  }
   return m;
 }
 

@@ -122,7 +122,10 @@ std::vector<Real> TableReader::reals(const std::string& key, int n, const char* 
 Expression expression_at(const TableReader& r, const toml::node* n, const std::string& key,
                          const std::string& allowed) {
   if (n->is_number()) {
-    if (auto f = n->value<double>()) return Expression(*f);
+    if (auto f = n->value<double>()) {
+      if (!std::isfinite(*f)) r.fail_at(n, "'" + key + "' entries must be finite numbers");
+      return Expression(*f);
+    }
   }
   if (auto s = n->value_exact<std::string>())
     return Expression(*s, allowed, r.where(n) + ": " + r.context() + ": " + key);
