@@ -940,6 +940,38 @@ def case_non_finite(tmp):
         check("\x1b" not in err and "\x01" not in err, "%s: control characters reach the terminal: %r" % (name, err))
 
 
+def case_names_and_meshes(tmp):
+    # Names end up in CSV rows and terminal lines: empty ones, commas, quotes and control
+    # characters are refused. STL paths and facets that cannot be used are named.
+    base = scene_2d(every=0.01)
+    for label, name in [("empty", ""), ("comma", "a,b"), ("quote", 'a\\"b'), ("newline", "a\\nb"),
+                        ("escape", "a\\u001b[31m")]:
+        refused(tmp, "body_" + label, base.replace('name = "block"', 'name = "%s"' % name), ["[[body]]", "'name'"])
+    refused(tmp, "material_comma", base.replace('name = "rubber"', 'name = "rub,ber"').replace(
+        'material = "rubber"', 'material = "rub,ber"'), ["[[material]]", "'name'"])
+    deck = PENALTY_REST.replace("FRICTION", "0")
+    os.makedirs(os.path.join(tmp, "floor.stl"))  # a directory where the mesh should be
+    refused(tmp, "stl_directory", deck, ["mesh", "is a directory"])
+    os.rmdir(os.path.join(tmp, "floor.stl"))
+    # A degenerate facet (three collinear vertices) is left out and counted by check.
+    tris = [((-0.5, -0.5, 0.1), (1.5, -0.5, 0.1), (1.5, 1.5, 0.1)), ((-0.5, -0.5, 0.1), (1.5, 1.5, 0.1), (-0.5, 1.5, 0.1)),
+            ((0.0, 0.0, 0.1), (0.5, 0.5, 0.1), (1.0, 1.0, 0.1))]
+    with open(os.path.join(tmp, "floor.stl"), "wb") as f:
+        f.write(b"plane".ljust(80, b" ") + struct.pack("<I", len(tris)))
+        for t in tris:
+            f.write(struct.pack("<3f", 0.0, 0.0, 1.0))
+            for v in t:
+                f.write(struct.pack("<3f", *v))
+            f.write(b"\0\0")
+    scene = write(os.path.join(tmp, "degenerate.toml"), deck)
+    code, out, err = run(["check", scene], timeout=60)
+    check(code == 0, "a mesh with one degenerate facet: exit %d: %s" % (code, err.strip()[:300]))
+    check(re.search(r"obstacle:\s+\S+, 2 triangles", out) and "1 facets of zero area" in out,
+          "check does not count the degenerate facet:\n%s" % out)
+    refused(tmp, "stl_huge", deck.replace('mesh = "floor.stl"', 'mesh = "floor.stl"\nscale = 1e300'),
+            ["mesh", "1e12 m"])
+
+
 def case_sigint_setup(tmp):
     # SIGINT during the set-up (seeding about 4e6 particles) ends the process within a second.
     text = scene_3d_domain(2.0, 0.0125, 1.6, "center = [1.8, 1.8, 1.8], radius = 0.1")

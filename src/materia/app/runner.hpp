@@ -312,6 +312,8 @@ int check_dimension(const scene::Scene& sc) {
     std::printf("  obstacle:         %s, %zu triangles from %s, friction %g, %s\n", ob.name.c_str(),
                 ob.triangles.size(), ob.mesh.c_str(), ob.friction,
                 ob.method == boundary::ObstacleMethod::penalty ? "penalty springs on the particles" : "grid collider");
+    if (ob.degenerate > 0)
+      std::printf("    left out        %zu facets of zero area (collinear or repeated vertices)\n", ob.degenerate);
     if constexpr (D == 3) {
       const auto& phi = sim->obstacles[k].phi;
       std::printf("    distance field  %d x %d x %d points at %g m, exact within %g m (%.1f MiB)\n", phi.points()[0],

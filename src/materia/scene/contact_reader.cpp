@@ -1,5 +1,6 @@
 // The [contact] table and the bodies' `rigid` key (docs/scene.md, "Contact and rigid bodies").
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <limits>
 
@@ -159,7 +160,7 @@ void read_obstacles(toml::table& root, const std::string& file, const std::strin
     if (!e.is_table()) throw InputError(file + ": 'obstacle' must be an array of tables ([[obstacle]])");
     TableReader r(*e.as_table(), file, "[[obstacle]]", {"name", "mesh", "friction", "method", "scale", "translate"});
     ObstacleSpec o;
-    o.name = r.string("name");
+    o.name = r.name("name");
     for (const auto& other : s.obstacles)
       if (other.name == o.name) r.fail("name", "is used by two obstacles");
     for (const auto& b : s.bodies)
@@ -171,6 +172,8 @@ void read_obstacles(toml::table& root, const std::string& file, const std::strin
       o.triangles = read_stl(o.mesh);
     } catch (const InputError& err) {
       r.fail("mesh", std::string("cannot be used: ") + err.what());
+    } catch (const std::exception& err) {
+      r.fail("mesh", "cannot be read: " + excerpt(err.what(), 200));
     }
     o.friction = read_friction(r, "friction", 0);
     o.method = r.choice("method", {"penalty", "grid"}, "penalty") == "grid" ? boundary::ObstacleMethod::grid
@@ -181,7 +184,22 @@ void read_obstacles(toml::table& root, const std::string& file, const std::strin
     if (r.has("translate")) shift = r.reals("translate", 3, "m");
     for (auto& t : o.triangles)
       for (auto& v : t)
-        for (int a = 0; a < 3; ++a) v[a] = scale * v[a] + shift[static_cast<std::size_t>(a)];
+        for (int a = 0; a < 3; ++a) {
+          v[a] = scale * v[a] + shift[static_cast<std::size_t>(a)];
+          if (!(std::abs(v[a]) < 1e12))
+            r.fail("mesh", "has a vertex at " + std::to_string(v[a]) +
+                               " m after scale and translate: coordinates must lie within 1e12 m (wrong units?)");
+        }
+    // Facets of zero area (collinear or repeated vertices) have no normal: left out, and counted.
+    const std::size_t before = o.triangles.size();
+    std::erase_if(o.triangles, [](const boundary::Triangle& t) {
+      const Vec<3> e1 = t[1] - t[0], e2 = t[2] - t[0];
+      const Vec<3> n{e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+      const Real scale2 = std::max(dot(e1, e1), dot(e2, e2));
+      return !(dot(n, n) > 1e-24 * scale2 * scale2);
+    });
+    o.degenerate = before - o.triangles.size();
+    if (o.triangles.empty()) r.fail("mesh", "has only facets of zero area");
     s.obstacles.push_back(std::move(o));
   }
 }

@@ -314,7 +314,7 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
                                                 "geometry", "velocity", "rigid"};
     TableReader pre(bt, path, "[[body]]", body_keys);
     Body b;
-    b.name = pre.string("name");
+    b.name = pre.name("name");
     TableReader r(bt, path, "[[body]] '" + b.name + "'", body_keys);
     if (std::find(body_names.begin(), body_names.end(), b.name) != body_names.end())
       r.fail("name", "is used by two bodies");

@@ -155,7 +155,7 @@ materials::Material parse_material(toml::table& t, const std::string& file, int 
     if (std::find(any.begin(), any.end(), k) == any.end()) any.emplace_back(k);
   TableReader pre(t, file, "[[material]]", any);
   materials::Material m;
-  m.name = pre.string("name");
+  m.name = pre.name("name");
   const std::string context = "[[material]] '" + m.name + "'";
   TableReader head(t, file, context, any);
   const std::string model = head.choice("model", models);

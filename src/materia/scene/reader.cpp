@@ -86,6 +86,22 @@ std::string TableReader::string(const std::string& key) const {
   fail(key, "must be a string");
 }
 
+std::string TableReader::name(const std::string& key) const {
+  const std::string v = string(key);
+  if (v.empty()) fail(key, "must not be empty");
+  if (v.size() > 64) fail(key, "must be at most 64 characters long");
+  for (char ch : v) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c < 0x20 || c == 0x7f || ch == ',' || ch == '"' || ch == '\\') {
+      std::string m = "may not hold a comma, a quote, a backslash or a control character (it names columns of ";
+      m += "contact.csv and lines of the log): ";
+      m += excerpt(v);
+      fail(key, m);
+    }
+  }
+  return v;
+}
+
 std::string TableReader::string(const std::string& key, const std::string& fallback) const {
   if (!has(key)) table_.insert(key, fallback);
   return string(key);

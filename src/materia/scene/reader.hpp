@@ -32,6 +32,9 @@ class TableReader {
   long integer(const std::string& key, long fallback) const;
   bool boolean(const std::string& key, bool fallback) const;
   std::string string(const std::string& key) const;  ///< required
+  /// A required name (body, material, obstacle): non-empty, at most 64 characters, no comma, quote,
+  /// backslash or control character (names are written into CSV rows and terminal lines).
+  std::string name(const std::string& key) const;
   std::string string(const std::string& key, const std::string& fallback) const;
   /// One of `choices` (required unless fallback non-empty).
   std::string choice(const std::string& key, const std::vector<std::string>& choices,

@@ -66,6 +66,7 @@ struct ObstacleSpec {
   Real friction = 0;
   boundary::ObstacleMethod method = boundary::ObstacleMethod::penalty;
   std::vector<boundary::Triangle> triangles;  ///< m, after scale and translate
+  std::size_t degenerate = 0;                 ///< facets of zero area in the file, left out
 };
 
 /// The [contact] table.

@@ -61,6 +61,7 @@ std::vector<boundary::Triangle> read_ascii(const std::string& path, const std::s
 
 std::vector<boundary::Triangle> read_stl(const std::string& path) {
   if (!std::filesystem::exists(path)) throw InputError(path + ": no such STL file");
+  if (std::filesystem::is_directory(path)) throw InputError(path + ": is a directory, not an STL file");
   std::ifstream f(path, std::ios::binary);
   std::string data((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   if (!f.good() && !f.eof()) throw InputError(path + ": cannot read the file");
