@@ -17,10 +17,10 @@ namespace materia::materials {
 
 /// Update the particles index[0 .. n) (all of one material m): one dispatch, then an inlined loop.
 /// The velocity gradient of index[k] is gradients[k], or, without gradients, the particle's own
-/// (ParticleSet::gradient). A model that updates in lanes takes N particles at a time
-/// (update_lanes; N = lane_update_width unless a test asks for another): a run of N consecutive
-/// particles (index[k + l] = index[k] + l, the usual case in bin order) in place, the others
-/// gathered into a local block.
+/// (ParticleSet::gradient). A model that takes the lane update (cpu/update_lanes.hpp) takes N
+/// particles at a time (update_lanes; N = lane_update_width unless a test asks for another): a run
+/// of N consecutive particles (index[k + l] = index[k] + l, the usual case in bin order) in place,
+/// the others gathered into a local block.
 template <int D, class I, int N = lane_update_width>
 void update_stress_of(const Material& m, particles::ParticleSet<D>& p, const I* index, std::size_t n, Real dt,
                       const Mat<D>* gradients = nullptr) {
@@ -34,7 +34,7 @@ void update_stress_of(const Material& m, particles::ParticleSet<D>& p, const I* 
           // rejected when the scene loads
         } else if constexpr (has_state<Model>) {
           update_points<Model>(params, p, index, n, dt, gradient);
-        } else if constexpr (updates_in_lanes<Model, D>) {
+        } else if constexpr (takes_lane_update<Model, D>) {
           constexpr std::size_t w = N;
           std::size_t done = 0;                 // index[0 .. done) updated
           auto gathered = [&](std::size_t e) {  // index[done .. e), N at a time
@@ -54,8 +54,10 @@ void update_stress_of(const Material& m, particles::ParticleSet<D>& p, const I* 
                 prefetch_write(p.deformation[static_cast<std::size_t>(index[a])]);
                 prefetch_write(p.stress[static_cast<std::size_t>(index[a])]);
               }
-            update_lanes<Model, N>(
-                params, {&p.deformation[i], &gradient(k), &p.volume0[i], &p.stress[i], &p.strain_energy[i]}, dt);
+            update_lanes<Model, N>(params,
+                                   {&p.deformation[i], &gradient(k), &p.volume0[i], &p.stress[i], &p.strain_energy[i],
+                                    &p.dissipated_energy[i]},
+                                   dt);
             k += w;
             done = k;
           }
