@@ -535,9 +535,10 @@ energy_every = 0.0005
 """
 
 
-def write_plane_stl(path, z, lo=-0.5, hi=1.5):
-    """A binary STL of the plane z over [lo, hi]^2 (two triangles; inside = below)."""
-    tris = [((lo, lo, z), (hi, lo, z), (hi, hi, z)), ((lo, lo, z), (hi, hi, z), (lo, hi, z))]
+def write_plane_stl(path, z, lo=-0.5, hi=1.5, extra=()):
+    """A binary STL of the plane z over [lo, hi]^2 (two triangles; inside = below), then the
+    triangles `extra`."""
+    tris = [((lo, lo, z), (hi, lo, z), (hi, hi, z)), ((lo, lo, z), (hi, hi, z), (lo, hi, z))] + list(extra)
     with open(path, "wb") as f:
         f.write(b"plane".ljust(80, b" ") + struct.pack("<I", len(tris)))
         for t in tris:
@@ -954,15 +955,7 @@ def case_names_and_meshes(tmp):
     refused(tmp, "stl_directory", deck, ["mesh", "is a directory"])
     os.rmdir(os.path.join(tmp, "floor.stl"))
     # A degenerate facet (three collinear vertices) is left out and counted by check.
-    tris = [((-0.5, -0.5, 0.1), (1.5, -0.5, 0.1), (1.5, 1.5, 0.1)), ((-0.5, -0.5, 0.1), (1.5, 1.5, 0.1), (-0.5, 1.5, 0.1)),
-            ((0.0, 0.0, 0.1), (0.5, 0.5, 0.1), (1.0, 1.0, 0.1))]
-    with open(os.path.join(tmp, "floor.stl"), "wb") as f:
-        f.write(b"plane".ljust(80, b" ") + struct.pack("<I", len(tris)))
-        for t in tris:
-            f.write(struct.pack("<3f", 0.0, 0.0, 1.0))
-            for v in t:
-                f.write(struct.pack("<3f", *v))
-            f.write(b"\0\0")
+    write_plane_stl(os.path.join(tmp, "floor.stl"), 0.1, extra=[((0.0, 0.0, 0.1), (0.5, 0.5, 0.1), (1.0, 1.0, 0.1))])
     scene = write(os.path.join(tmp, "degenerate.toml"), deck)
     code, out, err = run(["check", scene], timeout=60)
     check(code == 0, "a mesh with one degenerate facet: exit %d: %s" % (code, err.strip()[:300]))
@@ -973,8 +966,8 @@ def case_names_and_meshes(tmp):
 
 
 def case_sigint_setup(tmp):
-    # SIGINT during the set-up (seeding about 4e6 particles) ends the process within a second.
-    text = scene_3d_domain(2.0, 0.0125, 1.6, "center = [1.8, 1.8, 1.8], radius = 0.1")
+    # SIGINT during the set-up (seeding about 2e6 particles, some seconds) ends the process within a second.
+    text = scene_3d_domain(2.0, 0.0125, 0.8, "center = [1.8, 1.8, 1.8], radius = 0.1")
     scene = write(os.path.join(tmp, "scene.toml"), text)
     out = os.path.join(tmp, "out")
     p = subprocess.Popen([MATERIA, "run", scene, "--output", out, "--quiet"], stdout=subprocess.PIPE,

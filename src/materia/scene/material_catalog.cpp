@@ -1,17 +1,15 @@
 // Material catalog and [[material]] parsing, both generated from the model registry.
 #include "materia/scene/material_catalog.hpp"
 
-#include <cmath>
-#include <sstream>
-
-#include "materia/materials/wave_speed.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <sstream>
+#include <type_traits>
 
 #include "materia/core/error.hpp"
+#include "materia/materials/wave_speed.hpp"
 #include "materia/scene/suggest.hpp"
 
 namespace materia::scene {
@@ -202,30 +200,31 @@ materials::Material parse_material(toml::table& t, const std::string& file, int 
   return m;
 }
 
-std::vector<materials::StateField> state_fields_of(const std::vector<materials::Material>& materials) {
-  std::vector<materials::StateField> out;
+namespace {
+/// The fields (state or node) of the scene's models, each name once, in material order.
+template <class Field, class Of>
+std::vector<Field> fields_of(const std::vector<materials::Material>& materials, Of&& of) {
+  std::vector<Field> out;
   for (const auto& m : materials)
     std::visit(
         [&](const auto& p) {
           using M = typename mm::ModelOf<std::decay_t<decltype(p)>>::type;
-          for (const auto& f : mm::state_fields<M>())
+          for (const auto& f : of(std::type_identity<M>{}))
             if (std::none_of(out.begin(), out.end(), [&](const auto& o) { return o.name == f.name; })) out.push_back(f);
         },
         m.params);
   return out;
 }
+}  // namespace
+
+std::vector<materials::StateField> state_fields_of(const std::vector<materials::Material>& materials) {
+  return fields_of<materials::StateField>(materials,
+                                          []<class M>(std::type_identity<M>) { return mm::state_fields<M>(); });
+}
 
 std::vector<materials::NodeField> node_fields_of(const std::vector<materials::Material>& materials) {
-  std::vector<materials::NodeField> out;
-  for (const auto& m : materials)
-    std::visit(
-        [&](const auto& p) {
-          using M = typename mm::ModelOf<std::decay_t<decltype(p)>>::type;
-          for (const auto& f : mm::node_fields<M>())
-            if (std::none_of(out.begin(), out.end(), [&](const auto& o) { return o.name == f.name; })) out.push_back(f);
-        },
-        m.params);
-  return out;
+  return fields_of<materials::NodeField>(materials,
+                                         []<class M>(std::type_identity<M>) { return mm::node_fields<M>(); });
 }
 
 std::vector<std::string> state_output_names() {
