@@ -115,8 +115,6 @@ class BlockTable {
       if (key_[i] == empty) return none;
     }
   }
-  /// Bytes held (for the memory estimate: about 4 x 12 bytes per stored block).
-  std::size_t bytes() const { return key_.size() * (sizeof(std::uint64_t) + sizeof(std::int32_t)); }
 
  private:
   static constexpr std::uint64_t empty = ~std::uint64_t(0);  // no Morton key reaches it

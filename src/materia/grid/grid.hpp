@@ -73,13 +73,6 @@ struct Grid {
 
   /// Stored nodes (active blocks x nodes per block).
   Index size() const { return static_cast<Index>(mass.size()); }
-  /// Blocks covering the domain (stored or not).
-  double domain_blocks() const {
-    double n = 1;
-    for (int b : blocks) n *= b;
-    return n;
-  }
-
   /// Key of the block with block coordinates c.
   static BlockKey block_key(const std::array<int, D>& c) { return morton_key<D>(c); }
   static std::array<int, D> block_coord(BlockKey key) { return morton_coord<D>(key); }
@@ -129,12 +122,10 @@ struct Grid {
     table_.assign(active);
     const std::size_t n = active.size() * static_cast<std::size_t>(nodes_per_block);
     for_each_field([&](const auto&, auto& v, int components, bool summed) {
-      const std::size_t size = n * (std::is_same_v<typename std::decay_t<decltype(v)>::value_type, Real>
-                                        ? static_cast<std::size_t>(components)
-                                        : 1);
+      using T = typename std::decay_t<decltype(v)>::value_type;  // Real or Vec<D>: components Reals per node
+      const std::size_t size = n * static_cast<std::size_t>(components) * sizeof(Real) / sizeof(T);
       v.resize(size);
       if (!summed) return;
-      using T = typename std::decay_t<decltype(v)>::value_type;
       parallel::for_each(static_cast<std::ptrdiff_t>(size),
                          [&](std::ptrdiff_t k) { v[static_cast<std::size_t>(k)] = T{}; });
     });

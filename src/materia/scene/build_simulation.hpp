@@ -55,8 +55,7 @@ void seed_particles(const Scene& s, solver::Simulation<D>& sim) {
       if constexpr (D > 2) v.Z = x[2];
       v.x = v.X, v.y = v.Y, v.z = v.Z;
       Vec<D> vel;
-      for (int a = 0; a < D; ++a)
-        vel[a] = at_setup([&] { return body.velocity[static_cast<std::size_t>(a)].eval_finite(v); });
+      for (int a = 0; a < D; ++a) vel[a] = body.velocity[static_cast<std::size_t>(a)].eval_finite(v);
       return vel;
     };
     const bool affine = transfer::is_affine(s.settings.transfer);
@@ -304,7 +303,10 @@ std::unique_ptr<solver::Simulation<D>> build_simulation(const Scene& s) {
   // USL hands L from G2P to the fused stress update in a per-chunk buffer (transfer/g2p.hpp).
   sim->particles.keep_velocity_gradient =
       s.settings.scheme != transfer::Scheme::usl || s.settings.kernels == solver::Kernels::reference;
-  seed_particles(s, *sim);
+  at_setup([&] {  // an initial velocity that is not finite is bad input
+    seed_particles(s, *sim);
+    return 0;
+  });
   // The models' history, a zero column per state field (materials/model.hpp).
   for (const auto& f : state_fields_of(s.materials)) sim->particles.add_column(f.name, f.components);
   build_fields(s, *sim);
