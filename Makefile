@@ -8,7 +8,7 @@ DEMO    ?= examples/04_dam_break/scene.toml
 # clang++ (`make CXX_COMPILER=clang++ BUILD=build/clang`) against g++: docs/performance.md#compilers.
 CXX_COMPILER ?=
 
-.PHONY: deps configure build app demo test verify install format clean
+.PHONY: deps configure build app demo test verify asan asan-fuzz install format clean
 
 deps:
 	@bash tools/install-deps.sh
@@ -34,6 +34,22 @@ test: build
 verify: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -L verify_full; status=$$?; \
 	  /usr/bin/python3 $(CURDIR)/verification/summary.py --results $(CURDIR)/$(BUILD)/verification; exit $$status
+
+# The bad-input corpus and the mutation fuzzer (tests/integration/fuzz_test.py; the fast tier runs
+# them on the release build) under AddressSanitizer + UndefinedBehaviorSanitizer. Only the materia
+# executable is built (at -O1, in build/asan): about 30 minutes on 2 cores the first time.
+ASAN_BUILD ?= build/asan
+FUZZ_RUNS  ?= 300
+
+asan: deps
+	@cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+	  -DMATERIA_SANITIZE=ON -DMATERIA_TESTS=OFF $(if $(CXX_COMPILER),-DCMAKE_CXX_COMPILER=$(CXX_COMPILER)) >/dev/null
+	@cmake --build $(ASAN_BUILD) -j $(JOBS) --target materia
+
+asan-fuzz: asan
+	ASAN_OPTIONS=detect_leaks=1:exitcode=86 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:exitcode=87 \
+	  OMP_NUM_THREADS=1 /usr/bin/python3 tests/integration/fuzz_test.py $(ASAN_BUILD)/materia --runs $(FUZZ_RUNS) \
+	  --time-limit 120 --sanitized
 
 install: app
 	cmake --install $(BUILD) --prefix $(PREFIX)

@@ -18,7 +18,7 @@ std::string count(double n) {
 }
 }  // namespace
 
-void check_run_bounds(const scene::Scene& s, double dt0, double wave_speed) {
+void check_run_bounds(const scene::Scene& s, double dt0, double wave_speed, double stability_limit) {
   const double end = s.settings.end_time;
   const bool fixed = s.settings.time_step.mode == solver::TimeStepMode::fixed;
   std::ostringstream m;
@@ -30,6 +30,16 @@ void check_run_bounds(const scene::Scene& s, double dt0, double wave_speed) {
       m << ": no body gives a signal speed at t = 0 (every body is rigid and at rest, or has no material "
            "wave speed); give a fixed step, time_step = { fixed = ... }, or a cap, time_step = { cfl = 0.3, max = "
            "... }";
+    throw InputError(m.str());
+  }
+  // Explicit MPM is unstable above a CFL number of 1: a fixed step past it blows up in a few steps.
+  if (fixed && !s.settings.time_step.force && std::isfinite(stability_limit) && dt0 > stability_limit) {
+    m << "[simulation] time_step: the fixed step " << dt0 << " s is above the stability limit " << stability_limit
+      << " s at t = 0 (a CFL number of " << dt0 / stability_limit
+      << ": h / (c + |v|) with the largest signal speed c + |v| = " << wave_speed
+      << " m/s, or a model's own limit), so the run would blow up; take fixed <= " << stability_limit
+      << " s, or a step that follows the state, time_step = { cfl = 0.3 }, or keep it with time_step = { fixed = "
+      << dt0 << ", force = true }";
     throw InputError(m.str());
   }
   const double steps = end / dt0;
@@ -61,6 +71,24 @@ void check_run_bounds(const scene::Scene& s, double dt0, double wave_speed) {
       << ": choose a longer interval (0 writes a row per step), or raise the bound with [limits] energy_rows = ...";
     throw InputError(m.str());
   }
+}
+
+std::vector<std::string> time_step_warnings(const scene::Scene& s, double dt0) {
+  std::vector<std::string> w;
+  const bool fixed = s.settings.time_step.mode == solver::TimeStepMode::fixed;
+  auto shorter = [&](const char* key, double every) {
+    if (!(every > 0 && every < dt0 && every < s.settings.end_time)) return;
+    std::ostringstream m;
+    m.precision(4);
+    m << "the " << (fixed ? "fixed" : "CFL") << " time step " << dt0 << " s" << (fixed ? "" : " (at t = 0)")
+      << " is longer than [output] " << key << " = " << every
+      << " s: every step is shortened to land on the output times, about " << count(s.settings.end_time / every)
+      << " steps instead of " << count(s.settings.end_time / dt0);
+    w.push_back(m.str());
+  };
+  shorter("every", s.output.every);
+  if (!(s.output.every > 0 && s.output.every <= s.output.energy_every)) shorter("energy_every", s.output.energy_every);
+  return w;
 }
 
 }  // namespace materia::app

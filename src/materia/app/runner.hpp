@@ -14,6 +14,7 @@
 #include "materia/app/memory.hpp"
 #include "materia/app/options.hpp"
 #include "materia/app/run_bounds.hpp"
+#include "materia/app/setup_warnings.hpp"
 #include "materia/core/error.hpp"
 #include "materia/io/output_directory.hpp"
 #include "materia/io/vti_writer.hpp"
@@ -124,8 +125,11 @@ int run_loop(const scene::Scene& sc, const RunOptions& o) {
   const double t_setup = wall_seconds();
   auto sim_ptr = scene::build_simulation<D>(sc);
   auto& sim = *sim_ptr;
-  check_run_bounds(sc, solver::stable_time_step(sim),
-                   materials::max_wave_speed(sim.materials, sim.groups, sim.particles));
+  const Real dt0 = solver::stable_time_step(sim);
+  check_run_bounds(sc, dt0, materials::max_wave_speed(sim.materials, sim.groups, sim.particles),
+                   solver::stability_limit(sim));
+  std::vector<std::string> warnings = time_step_warnings(sc, dt0);
+  for (auto& w : setup_warnings<D>(sc, sim)) warnings.push_back(std::move(w));
   io::OutputDirectory out(
       o.output, o.overwrite ? io::OutputDirectory::Existing::overwrite : io::OutputDirectory::Existing::refuse);
   stop_at_end_of_step();  // from here a signal stops the run cleanly (app/console.hpp)
@@ -133,6 +137,11 @@ int run_loop(const scene::Scene& sc, const RunOptions& o) {
   auto say = [&](const std::string& line) {
     if (!o.quiet) std::fprintf(stderr, "%s%s\n", tty ? "\r\033[K" : "", line.c_str());
     out.log(line);
+  };
+  // A warning is printed even with --quiet (which silences only the progress and summary lines).
+  auto warn = [&](const std::string& w) {
+    std::fprintf(stderr, "%swarning: %s\n", tty ? "\r\033[K" : "", w.c_str());
+    out.log("warning: " + w);
   };
   const std::size_t np = sim.particles.size();
   {
@@ -155,6 +164,7 @@ int run_loop(const scene::Scene& sc, const RunOptions& o) {
       say("--overwrite: kept " + std::to_string(out.kept().size()) +
           " entries materia does not write: " + names(out.kept()));
   }
+  for (const auto& w : warnings) warn(w);
   auto write_frame = [&] {
     out.write_frame(sim.time, io::particles_vtu(sim.particles, sc.output.fields));
     if (sc.output.grid) {
@@ -170,7 +180,6 @@ int run_loop(const scene::Scene& sc, const RunOptions& o) {
   };
 
   const double end = sim.settings.end_time;
-  const Real dt0 = solver::stable_time_step(sim);
   const Real min_dt = sim.settings.time_step.min_dt > 0 ? sim.settings.time_step.min_dt : 1e-6 * dt0;
   EventClock frames{sc.output.every}, energy{sc.output.energy_every};
   write_frame();
@@ -206,6 +215,11 @@ int run_loop(const scene::Scene& sc, const RunOptions& o) {
           sim.time, dt, {end, frames.every > 0 ? frames.next() : end, energy.every > 0 ? energy.next() : end}));
       if (sim.time + dt > end) dt = static_cast<Real>(end - sim.time);  // never past the end
       solver::step<D, S>(sim, dt);
+      for (auto& w : sim.warnings) {
+        warn(w);
+        warnings.push_back(std::move(w));
+      }
+      sim.warnings.clear();
       if (energy.due(sim.time, tol_after) || energy.every == 0) {
         energy_row();
         last_energy_t = sim.time;
@@ -247,6 +261,9 @@ int run_loop(const scene::Scene& sc, const RunOptions& o) {
       << "  \"threads\": " << omp_get_max_threads() << ",\n  \"status\": \"" << status << "\",\n"
       << "  \"command\": \"" << json_escape(o.command_line) << "\",\n";
     if (!error.empty()) j << "  \"error\": \"" << json_escape(error) << "\",\n";
+    j << "  \"warnings\": [";
+    for (std::size_t k = 0; k < warnings.size(); ++k) j << (k ? ", " : "") << "\"" << json_escape(warnings[k]) << "\"";
+    j << "],\n";
     j << "  \"dimension\": " << D << ",\n  \"particles\": " << np << ",\n  \"steps\": " << sim.step
       << ",\n  \"end_time_reached\": " << sim.time << ",\n  \"frames\": " << out.frames()
       << ",\n  \"wall_seconds\": " << wall << ",\n  \"setup_seconds\": " << (t0 - t_setup)
@@ -284,7 +301,9 @@ int check_dimension(const scene::Scene& sc) {
   auto sim = scene::build_simulation<D>(sc);
   const Real dt = solver::stable_time_step(*sim);
   const Real c = materials::max_wave_speed(sim->materials, sim->groups, sim->particles);
-  check_run_bounds(sc, dt, c);
+  check_run_bounds(sc, dt, c, solver::stability_limit(*sim));
+  std::vector<std::string> warnings = time_step_warnings(sc, dt);
+  for (auto& w : setup_warnings<D>(sc, *sim)) warnings.push_back(std::move(w));
   const MemoryEstimate mem = estimate_memory(sc);
   std::printf("%s: valid scene (format 1)\n", sc.path.c_str());
   if (!sc.title.empty()) std::printf("  title:            %s\n", sc.title.c_str());
@@ -334,6 +353,8 @@ int check_dimension(const scene::Scene& sc) {
               mem.grid / 1048576.0, mem.particles / 1048576.0);
   if (mem.obstacles > 0) std::printf(", obstacles %.1f MiB", mem.obstacles / 1048576.0);
   std::printf(")\n");
+  std::fflush(stdout);
+  for (const auto& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   return 0;
 }
 

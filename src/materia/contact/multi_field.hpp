@@ -31,6 +31,10 @@ struct ContactResult {
   std::vector<Real> rigid_work;     ///< J, work done by each rigid body on the fields
   std::vector<Vec<D>> rigid_force;  ///< N, reaction force on each rigid body (indexed by rigid body)
   std::vector<Axial> rigid_torque;  ///< N m about each rigid body's centre
+  /// Nodes where two rigid fields both have mass: rigid bodies do not act on each other, so there
+  /// they pass through each other. The first pair met (fields, in block order), or -1.
+  long rigid_overlap = 0;
+  int rigid_a = -1, rigid_b = -1;
 };
 
 /// Apply the contact law on the velocities `velocity` (Grid::velocity or Grid::velocity_new) of
@@ -65,6 +69,12 @@ ContactResult<D> apply_contact(std::vector<grid::VelocityField<D>>& fields, cons
         if (rigid < 0 && fields[k].is_rigid()) rigid = static_cast<int>(k);
       }
       if (n < 2) continue;
+      if (rigid >= 0)
+        for (int c = 0; c < n; ++c)
+          if (present[c] != rigid && fields[static_cast<std::size_t>(present[c])].is_rigid()) {
+            if (res.rigid_overlap++ == 0) res.rigid_a = rigid, res.rigid_b = present[c];
+            break;
+          }
       // Reference velocity: the rigid body's, else the centre of mass of the fields.
       Vec<D> v_ref;
       std::size_t rigid_idx = 0;
@@ -181,6 +191,8 @@ ContactResult<D> apply_contact(std::vector<grid::VelocityField<D>>& fields, cons
   total.rigid_torque.resize(rigid_bodies);
   total.rigid_work.resize(rigid_bodies);
   for (const auto& r : part) {
+    if (r.rigid_overlap > 0 && total.rigid_overlap == 0) total.rigid_a = r.rigid_a, total.rigid_b = r.rigid_b;
+    total.rigid_overlap += r.rigid_overlap;
     total.dissipated += r.dissipated;
     for (std::size_t k = 0; k < r.pair.size(); ++k) {
       total.pair[k].normal += r.pair[k].normal;

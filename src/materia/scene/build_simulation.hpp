@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <sstream>
 #include <string>
 
 #include "materia/core/error.hpp"
@@ -36,6 +37,52 @@ grid::GridGeometry<D> grid_geometry(const Scene& s) {
     g.cells[static_cast<std::size_t>(a)] = cells[static_cast<std::size_t>(a)];
   }
   return g;
+}
+
+/// Throws InputError if the seeding lattice of `body` continues past a face of the grid, that is
+/// if its geometry (bounds lo..hi) holds a lattice point of the layer just outside the face, over
+/// the body's cells c0..c1 (clamped to the grid) along the face: the grid would crop the body.
+template <int D>
+void refuse_outside_grid(const Scene& s, const Body& body, const grid::GridGeometry<D>& geo,
+                         const std::array<int, D>& c0, const std::array<int, D>& c1, const std::vector<Real>& lo,
+                         const std::vector<Real>& hi) {
+  const int ppc = body.particles_per_cell;
+  const Real h = geo.cell_size, spacing = h / ppc;
+  for (int a = 0; a < D; ++a)
+    for (int side = 0; side < 2; ++side) {
+      const auto ua = static_cast<std::size_t>(a);
+      const Real face = geo.origin[a] + (side ? geo.cells[ua] * h : Real(0));
+      if (side ? !(hi[ua] > face) : !(lo[ua] < face)) continue;
+      // The face's lattice: every direction but a, over the body's cells.
+      std::array<int, D> n{};
+      Index total = 1;
+      for (int b = 0; b < D; ++b) {
+        const auto ub = static_cast<std::size_t>(b);
+        n[ub] = b == a ? 1 : (c1[ub] - c0[ub]) * ppc;
+        total *= n[ub];
+      }
+      for (Index k = 0; k < total; ++k) {
+        Index r = k;
+        Real x[3] = {0, 0, 0};
+        for (int b = D - 1; b >= 0; --b) {
+          const auto ub = static_cast<std::size_t>(b);
+          const int j = static_cast<int>(r % n[ub]);
+          r /= n[ub];
+          x[b] = b == a ? face + (side ? Real(0.5) : Real(-0.5)) * spacing
+                        : geo.origin[b] + c0[ub] * h + (j + Real(0.5)) * spacing;
+        }
+        if (!body.geometry.contains(x, D)) continue;
+        Vec<D> p;
+        for (int b = 0; b < D; ++b) p[b] = x[b];
+        const char* axis[] = {"x", "y", "z"};
+        std::ostringstream m;
+        m << s.path << ": body '" << body.name << "' extends outside the grid: its geometry holds the point "
+          << solver::format_position(p) << " beyond the " << axis[a] << (side ? "_max" : "_min") << " face (" << axis[a]
+          << " = " << face << " m), where the grid would crop it; enlarge [grid] size or move its origin, "
+          << "move the body, or cut it to the grid with geometry = { intersection = [ ..., { box = ... } ] }";
+        throw InputError(m.str());
+      }
+    }
 }
 
 /// Seed the particles of every body: ppc^D points per cell on the grid-aligned lattice, kept where
@@ -113,6 +160,7 @@ void seed_particles(const Scene& s, solver::Simulation<D>& sim) {
         c1[ua] = static_cast<int>(std::clamp(std::ceil((hi[ua] - geo.origin[a]) / h), Real(0), cells));
         if (c1[ua] <= c0[ua]) c1[ua] = c0[ua];
       }
+      refuse_outside_grid<D>(s, body, geo, c0, c1, lo, hi);
       // Lattice points in row-major order over (cell, sub-point) per direction.
       std::array<int, D> n{};
       Index total = 1;

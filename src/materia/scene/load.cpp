@@ -65,7 +65,8 @@ void read_simulation(toml::table& t, const std::string& file, Scene& s) {
   if (!r.has("time_step")) t.insert("time_step", toml::table{{"cfl", 0.3}});
   const toml::node* ts = r.get("time_step");
   if (!ts->is_table()) r.fail("time_step", "must be a table: { cfl = 0.3 } or { fixed = 1e-5 }, optionally max = ...");
-  TableReader tr(*t.get("time_step")->as_table(), file, "[simulation] time_step", {"cfl", "fixed", "max", "min"});
+  TableReader tr(*t.get("time_step")->as_table(), file, "[simulation] time_step",
+                 {"cfl", "fixed", "max", "min", "force"});
   if (tr.has("cfl") == tr.has("fixed")) tr.fail_at(ts, "time_step needs exactly one of cfl or fixed");
   if (tr.has("cfl")) {
     set.time_step.mode = solver::TimeStepMode::cfl;
@@ -80,6 +81,9 @@ void read_simulation(toml::table& t, const std::string& file, Scene& s) {
   tr.non_negative("max", set.time_step.max_dt);
   set.time_step.min_dt = tr.real("min", "s", 0.0);
   tr.non_negative("min", set.time_step.min_dt);
+  set.time_step.force = tr.boolean("force", false);
+  if (set.time_step.force && set.time_step.mode != solver::TimeStepMode::fixed)
+    tr.fail("force", "applies to a fixed step only (it takes the step even above the stability limit)");
 
   s.shape = pick(r, "shape", shape_choices, "bspline2");
   set.transfer = pick(r, "transfer", transfer::transfer_choices, "apic");
@@ -214,10 +218,13 @@ Geometry read_geometry(toml::table& t, const std::string& file, const std::strin
     g.radius = b.real("radius", "m");
     b.positive("radius", g.radius);
   } else if (kind == "cylinder") {
-    // In 2D a cylinder is its cross-section, a disk: axis and length would be ignored, so they are refused.
-    TableReader b(*r.table("cylinder"), file, context + ".cylinder",
-                  dim == 3 ? std::vector<std::string>{"center", "radius", "axis", "length"}
-                           : std::vector<std::string>{"center", "radius"});
+    // In 1D and 2D a cylinder is its cross-section, a disk: axis and length would be ignored, so they are refused.
+    TableReader b(*r.table("cylinder"), file, context + ".cylinder", {"center", "radius", "axis", "length"});
+    if (dim < 3)
+      for (const char* key : {"axis", "length"})
+        if (b.has(key))
+          b.fail(key, std::string("does not apply in ") + (dim == 2 ? "2D" : "1D") +
+                          ", where a cylinder is its cross-section, a disk of the given radius: remove it");
     g.kind = Geometry::Kind::cylinder;
     g.center = b.reals("center", dim, "m");
     g.radius = b.real("radius", "m");

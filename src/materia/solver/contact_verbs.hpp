@@ -1,6 +1,9 @@
 // The contact verbs of the step: rigid velocities on the rigid fields' nodes, the contact pass with
 // its bookkeeping (forces for contact.csv, energy, rigid-body reactions), and the rigid-body motion.
 #pragma once
+#include <sstream>
+#include <utility>
+
 #include "materia/boundary/penalty.hpp"
 #include "materia/contact/multi_field.hpp"
 #include "materia/materials/wave_speed.hpp"
@@ -27,6 +30,26 @@ void set_rigid_velocities(Simulation<D>& sim, std::vector<Vec<D>> grid::Grid<D>:
   }
 }
 
+/// A warning, once per pair with a free body, when two rigid bodies first reach the same grid
+/// nodes: there is no rigid-rigid contact, so they pass through each other.
+template <int D>
+void note_rigid_overlap(Simulation<D>& sim, const contact::ContactResult<D>& res) {
+  const auto nr = sim.rigid_bodies.size();
+  sim.rigid_pairs_met.resize(nr * nr);
+  auto ra = static_cast<std::size_t>(sim.fields[static_cast<std::size_t>(res.rigid_a)].rigid);
+  auto rb = static_cast<std::size_t>(sim.fields[static_cast<std::size_t>(res.rigid_b)].rigid);
+  if (ra > rb) std::swap(ra, rb);
+  if (sim.rigid_pairs_met[ra * nr + rb]) return;
+  sim.rigid_pairs_met[ra * nr + rb] = 1;
+  if (!sim.rigid_bodies[ra].free && !sim.rigid_bodies[rb].free) return;  // both follow their prescribed motion
+  std::ostringstream m;
+  m << "step " << sim.step + 1 << " (t = " << sim.time << " s): rigid bodies '" << sim.rigid_bodies[ra].name
+    << "' and '" << sim.rigid_bodies[rb].name << "' reach the same grid nodes (" << res.rigid_overlap
+    << " of them): materia has no contact between two rigid bodies, so they pass through each other; make one "
+       "of them deformable (rigid = false) for contact";
+  sim.warnings.push_back(m.str());
+}
+
 /// The contact pass on `velocity`. With `record` (the end-of-step velocities): the contact forces
 /// go into the contact log, the energy removed into contact_loss, the work of prescribed rigid
 /// bodies into external_work, and the reactions onto the free rigid bodies.
@@ -36,6 +59,7 @@ void contact_pass(Simulation<D>& sim, std::vector<Vec<D>> grid::Grid<D>::*veloci
       contact::apply_contact<D>(sim.fields, sim.surfaces, sim.contact, velocity, dt, sim.rigid_bodies.size(),
                                 sim.contact.logistic() ? &sim.logistic_fits : nullptr);
   if (!record) return;
+  if (res.rigid_overlap > 0) note_rigid_overlap(sim, res);
   sim.contact_loss += res.dissipated;
   auto& log = sim.contact_log.impulse;
   log.resize(res.pair.size());

@@ -14,9 +14,10 @@ enum class TimeStepMode { fixed, cfl };
 /// Time-step control: dt fixed, or dt = cfl h / max_p (c_p + |v_p|), capped at max_dt.
 struct TimeStepControl {
   TimeStepMode mode = TimeStepMode::cfl;
-  Real value = 0.3;  ///< the fixed dt (s) or the CFL number
-  Real max_dt = 0;   ///< s, 0 = no cap
-  Real min_dt = 0;   ///< s, floor below which the run stops; 0 = 1e-6 of the first step
+  Real value = 0.3;    ///< the fixed dt (s) or the CFL number
+  Real max_dt = 0;     ///< s, 0 = no cap
+  Real min_dt = 0;     ///< s, floor below which the run stops; 0 = 1e-6 of the first step
+  bool force = false;  ///< take a fixed dt even above the stability limit at t = 0
 };
 
 /// Which kernels run P2G, the grid update, G2P and the stress update: the fast CPU passes, or the

@@ -62,6 +62,9 @@ struct Simulation {
   std::vector<int> rigid_of_body;             ///< per body: index into rigid_bodies, or -1
   std::vector<boundary::Obstacle> obstacles;  ///< static mesh obstacles (3D)
   ContactLog<D> contact_log;
+  /// Run-time warnings for the runner to print and log (it empties the list after each step).
+  std::vector<std::string> warnings;
+  std::vector<char> rigid_pairs_met;  ///< per pair of rigid bodies (row-major): already warned
 
   /// s; double in both precisions: a float clock cannot resolve a small step at a large time (at
   /// t = 16 s its spacing is 1.9e-6 s) and lands on output times only to its round-off.

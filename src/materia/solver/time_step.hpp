@@ -2,6 +2,7 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "materia/materials/wave_speed.hpp"
 #include "materia/solver/simulation.hpp"
@@ -25,6 +26,19 @@ Real stable_time_step(Simulation<D>& sim) {
   if (std::isfinite(model_dt) && (c.value * model_dt < dt || dt <= 0)) dt = c.value * model_dt;
   if (c.max_dt > 0 && dt > c.max_dt) dt = c.max_dt;
   return dt;
+}
+
+/// The explicit stability limit (s) at the current state, whatever the time-step control: the
+/// step at a CFL number of 1, min(h / max(c + |v|), dt_model); infinite where nothing bounds it
+/// (every body rigid and at rest). A fixed step above it is refused at check (app/run_bounds.cpp).
+template <int D>
+Real stability_limit(Simulation<D>& sim) {
+  Real speed = materials::max_wave_speed(sim.materials, sim.groups, sim.particles);
+  for (const auto& rb : sim.rigid_bodies) speed = std::max(speed, rb.max_speed());
+  const Real h = sim.geometry().cell_size;
+  const Real model_dt = materials::model_time_step_limit(sim.materials, sim.groups, sim.particles, h);
+  const Real wave_dt = speed > 0 ? h / speed : std::numeric_limits<Real>::infinity();
+  return std::min(wave_dt, std::isfinite(model_dt) ? model_dt : std::numeric_limits<Real>::infinity());
 }
 
 }  // namespace materia::solver
