@@ -48,8 +48,8 @@ asan: deps
 
 asan-fuzz: asan
 	ASAN_OPTIONS=detect_leaks=1:exitcode=86 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:exitcode=87 \
-	  OMP_NUM_THREADS=1 /usr/bin/python3 tests/integration/fuzz_test.py $(ASAN_BUILD)/materia --runs $(FUZZ_RUNS) \
-	  --time-limit 120 --sanitized
+	  OMP_NUM_THREADS=1 /usr/bin/python3 tests/integration/fuzz_test.py $(ASAN_BUILD)/materia all --runs $(FUZZ_RUNS) \
+	  --time-limit 1200 --sanitized
 
 install: app
 	cmake --install $(BUILD) --prefix $(PREFIX)

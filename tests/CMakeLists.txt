@@ -36,3 +36,11 @@ set_tests_properties(layering PROPERTIES LABELS integration TIMEOUT 60)
 # `materia bench --json` output.
 add_test(NAME bench_json COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/bench_test.py $<TARGET_FILE:materia>)
 set_tests_properties(bench_json PROPERTIES LABELS integration TIMEOUT 300 ENVIRONMENT ${MATERIA_TEST_ENV})
+
+# The bad-input corpus (tests/fuzz/corpus, each case's exit code and message) and 300 mutations of
+# the example scenes (fixed seed; passes early at the time limit): no crash, no hang, exit 0/1/2,
+# nothing written for exit 2. `make asan-fuzz` runs both under ASan + UBSan.
+add_test(NAME fuzz_corpus COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/fuzz_test.py $<TARGET_FILE:materia> corpus)
+set_tests_properties(fuzz_corpus PROPERTIES LABELS integration TIMEOUT 600 ENVIRONMENT ${MATERIA_TEST_ENV})
+add_test(NAME fuzz_mutations COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/fuzz_test.py $<TARGET_FILE:materia> mutations --runs 300 --time-limit 240)
+set_tests_properties(fuzz_mutations PROPERTIES LABELS integration TIMEOUT 600 ENVIRONMENT ${MATERIA_TEST_ENV})

@@ -140,7 +140,7 @@ int run_loop(const scene::Scene& sc, const RunOptions& o) {
   };
   // A warning is printed even with --quiet (which silences only the progress and summary lines).
   auto warn = [&](const std::string& w) {
-    std::fprintf(stderr, "%swarning: %s\n", tty ? "\r\033[K" : "", w.c_str());
+    std::fprintf(stderr, "%swarning: %s\n", tty ? "\r\033[K" : "", printable(w).c_str());
     out.log("warning: " + w);
   };
   const std::size_t np = sim.particles.size();
@@ -243,7 +243,7 @@ int run_loop(const scene::Scene& sc, const RunOptions& o) {
     }
   } catch (const RunError& e) {
     status = "failed";
-    error = e.what();
+    error = printable(e.what());
     code = 1;
   }
   const double wall = wall_seconds() - t0;
@@ -306,7 +306,7 @@ int check_dimension(const scene::Scene& sc) {
   for (auto& w : setup_warnings<D>(sc, *sim)) warnings.push_back(std::move(w));
   const MemoryEstimate mem = estimate_memory(sc);
   std::printf("%s: valid scene (format 1)\n", sc.path.c_str());
-  if (!sc.title.empty()) std::printf("  title:            %s\n", sc.title.c_str());
+  if (!sc.title.empty()) std::printf("  title:            %s\n", printable(sc.title, 200).c_str());
   std::printf("  dimension:        %d\n", D);
   std::printf("  grid:             ");
   for (int a = 0; a < D; ++a) std::printf("%s%d", a ? " x " : "", sim->geometry().cells[static_cast<std::size_t>(a)]);
@@ -354,7 +354,7 @@ int check_dimension(const scene::Scene& sc) {
   if (mem.obstacles > 0) std::printf(", obstacles %.1f MiB", mem.obstacles / 1048576.0);
   std::printf(")\n");
   std::fflush(stdout);
-  for (const auto& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  for (const auto& w : warnings) std::fprintf(stderr, "warning: %s\n", printable(w).c_str());
   return 0;
 }
 

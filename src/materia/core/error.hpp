@@ -31,4 +31,17 @@ inline std::string excerpt(const std::string& text, std::size_t max = 80) {
   return out;
 }
 
+/// A message as it may reach the terminal: control characters (but the newline) as '?', and at
+/// most `max` characters. The backstop of every "error:" line: a value quoted raw from a scene
+/// cannot move the cursor, recolour the terminal or fill it.
+inline std::string printable(const std::string& message, std::size_t max = 2000) {
+  std::string out;
+  for (std::size_t i = 0; i < message.size() && i < max; ++i) {
+    const auto c = static_cast<unsigned char>(message[i]);
+    out += (c < 0x20 && c != '\n') || c == 0x7f ? '?' : static_cast<char>(c);
+  }
+  if (message.size() > max) out += "... (" + std::to_string(message.size()) + " characters)";
+  return out;
+}
+
 }  // namespace materia

@@ -119,8 +119,12 @@ void read_grid(toml::table& t, const std::string& file, Scene& s) {
   for (int a = 0; a < s.dimension; ++a) {
     const Real n = s.size[static_cast<std::size_t>(a)] / s.cell_size;
     if (!(s.size[static_cast<std::size_t>(a)] > 0)) r.fail("size", "must be positive in every direction");
-    if (!(n <= 1e8))
-      r.fail("size", "gives " + std::to_string(n) + " cells in one direction; at most 1e8 (use a larger cell_size)");
+    // The block keys hold 2^21 blocks of 8 nodes per direction in 3D (grid/block_keys.hpp).
+    const Real most = s.dimension == 3 ? 1.6e7 : 1e8;
+    if (!(n <= most))
+      r.fail("size", "gives " + std::to_string(n) + " cells in one direction; at most " +
+                         (s.dimension == 3 ? std::string("1.6e7 in 3D") : std::string("1e8")) +
+                         " (use a larger cell_size)");
     if (std::abs(n - std::round(n)) > 1e-6 * std::max(Real(1), n) || std::round(n) < 1)
       r.fail("size",
              "must be a whole number of cells: size[" + std::to_string(a) + "] / cell_size = " + std::to_string(n));

@@ -24,6 +24,10 @@ Real stable_time_step(Simulation<D>& sim) {
   // Models with their own explicit limit (viscosity): dt <= cfl dt_model.
   const Real model_dt = materials::model_time_step_limit(sim.materials, sim.groups, sim.particles, h);
   if (std::isfinite(model_dt) && (c.value * model_dt < dt || dt <= 0)) dt = c.value * model_dt;
+  // Gravity alone moves a body at rest by g dt^2 / 2 in a step: dt <= cfl sqrt(h / |g|) keeps that
+  // within cfl^2 h / 2 (it binds only where c < sqrt(g h), a body of almost no stiffness).
+  const Real g = norm(sim.settings.gravity);
+  if (g > 0 && dt > c.value * std::sqrt(h / g)) dt = c.value * std::sqrt(h / g);
   if (c.max_dt > 0 && dt > c.max_dt) dt = c.max_dt;
   return dt;
 }
