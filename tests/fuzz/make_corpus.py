@@ -200,6 +200,15 @@ case("cylinder_2d", BASE_2D, [(BOX, "geometry = { cylinder = { center = [0.5, 0.
 case("precision_single", BASE_2D, [("gravity = [0.0, -9.81]", 'gravity = [0.0, -9.81]\nprecision = "single"')],
      exit=0, command="run --steps 5")
 
+# Contact walls.
+case("contact_wall_negative_friction", BASE_2D, [('y_min = "slip"', "y_min = { contact = -0.3 }")],
+     stderr=["boundary.y_min", "contact"])
+case("contact_wall_and_velocity", BASE_2D, [('y_min = "slip"', 'y_min = { contact = 0.3, velocity = ["0", "0"] }')],
+     stderr=["y_min", "exactly one of"])
+case("contact_wall_nan_friction", BASE_2D, [('y_min = "slip"', "y_min = { contact = nan }")], stderr=["contact"])
+case("contact_wall_bounce", BASE_2D, [('y_min = "slip"', "y_min = { contact = 0.3 }")], exit=0,
+     command="run --steps 50")
+
 # Expressions and messages.
 case("expression_20000_terms", BASE_2D, [(VEL, 'velocity = ["' + " + ".join(["X"] * 20000) + ' + )", "0.0"]')],
      stderr=["bad expression", "(80001 characters)"])

@@ -32,9 +32,10 @@ LOWER = {
 for m in LOWER:
     if m not in ("core", "parallel"):
         LOWER[m].append("parallel")
-# Known crossings (file, included module): boundary/penalty.hpp deposits its springs through the P2G
-# weights (ARCHITECTURE.md, modules).
-EXCEPTIONS = {("boundary/penalty.hpp", "shape"), ("boundary/penalty.hpp", "transfer")}
+# Known crossings (file, included module): boundary/penalty.hpp and boundary/contact_walls.hpp
+# deposit their springs through the P2G weights (ARCHITECTURE.md, modules).
+EXCEPTIONS = {("boundary/penalty.hpp", "shape"), ("boundary/penalty.hpp", "transfer"),
+              ("boundary/contact_walls.hpp", "shape"), ("boundary/contact_walls.hpp", "transfer")}
 INCLUDE = re.compile(r'#include "materia/([a-z_0-9]+)/')
 THREADING = re.compile(r'#\s*pragma\s+omp|#include\s*<omp\.h>|\bthread_local\b|\bomp_[a-z_]+\(')
 THREAD_MODULES = ("parallel", "app")

@@ -91,6 +91,15 @@ std::vector<io::ContactRow> contact_rows(solver::Simulation<D>& sim) {
   for (std::size_t a = 0; a < nf; ++a)
     for (std::size_t o = 0; o < no; ++o)
       if (!sim.fields[a].is_rigid()) add(a, sim.obstacles[o].name, log.obstacle[a * no + o], log.pushed[a * no + o]);
+  // The contact faces, named as in [grid] boundary.
+  const auto walls = sim.walls(sim.time);
+  constexpr std::size_t nw = 2 * D;
+  log.wall.resize(nf * nw);
+  for (std::size_t a = 0; a < nf; ++a)
+    for (std::size_t w = 0; w < nw; ++w)
+      if (!sim.fields[a].is_rigid() && walls[w].kind == boundary::WallKind::contact)
+        add(a, std::string("xyz"[w / 2] + std::string(w % 2 ? "_max" : "_min")), log.wall[a * nw + w], 0);
+  log.wall.assign(nf * nw, {});
   log.impulse.assign(nf * nf, {});
   log.obstacle.assign(nf * no, {});
   log.pushed.assign(nf * no, 0);
@@ -173,9 +182,10 @@ int run_loop(const scene::Scene& sc, const RunOptions& o) {
       out.write_grid_frame(sim.time, io::grid_vti<D>(grids));
     }
   };
+  const bool contact_walls = boundary::has_contact_walls(sim.walls(0));
   auto energy_row = [&] {
     out.energy_row(solver::diagnose<D, S>(sim));
-    if (sim.contact.multi_field() || !sim.obstacles.empty()) out.contact_rows(contact_rows(sim));
+    if (sim.contact.multi_field() || !sim.obstacles.empty() || contact_walls) out.contact_rows(contact_rows(sim));
     if (!sim.rigid_bodies.empty()) out.rigid_rows(rigid_rows(sim));
   };
 

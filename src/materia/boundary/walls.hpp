@@ -17,14 +17,17 @@ enum class WallKind {
   fixed,     ///< zero velocity
   open,      ///< nothing imposed (a particle leaving the grid is an error)
   velocity,  ///< prescribed velocity (numbers or expressions of t)
+  contact,   ///< one-sided: a body pressed against it is pushed back, free to leave (contact_walls.hpp)
 };
 
 /// Names ([grid] boundary = { x_min = NAME, ... }) and what `materia list` says of each.
-inline constexpr std::array<Named<WallKind>, 4> wall_choices = {{
+inline constexpr std::array<Named<WallKind>, 5> wall_choices = {{
     {WallKind::slip, "slip", "zero normal velocity; tangential velocity free"},
     {WallKind::fixed, "fixed", "zero velocity"},
     {WallKind::open, "open", "nothing imposed; a particle leaving the grid stops the run"},
     {WallKind::velocity, "velocity", "{ velocity = [..] }: prescribed velocity, m/s, numbers or expressions of t"},
+    {WallKind::contact, "contact",
+     "one-sided: pushes back a body that presses on it, lets it leave; { contact = mu } with Coulomb friction"},
 }};
 
 /// One face's condition; `velocity` (m/s) is evaluated at the current time by the caller.
@@ -32,13 +35,21 @@ template <int D>
 struct FaceCondition {
   WallKind kind = WallKind::slip;
   Vec<D> velocity{};
+  Real friction = 0;  ///< Coulomb coefficient of a contact wall
 };
+
+/// Whether the face's nodes are set by reflection (slip, fixed, velocity): open and contact faces
+/// are not (a contact face acts through its springs, contact_walls.hpp).
+template <int D>
+inline bool reflects(const FaceCondition<D>& c) {
+  return c.kind != WallKind::open && c.kind != WallKind::contact;
+}
 
 /// Conditions for the 2 D faces, ordered x_min, x_max, y_min, y_max, z_min, z_max.
 template <int D>
 using Walls = std::array<FaceCondition<D>, 2 * D>;
 
-/// Calls fn(k, mirror, depth, condition, normal) for every stored node on a non-open face (depth 0,
+/// Calls fn(k, mirror, depth, condition, normal) for every stored node on a reflecting face (depth 0,
 /// where mirror == k) and on its ghost layers (depth 1..ghost_layers outside), face by face in the
 /// order x_min, x_max, y_min, ...; `mirror` is the storage index of the node reflected about the
 /// face. Only the face's layers are visited (over the whole extent of the other directions, ghosts
@@ -51,7 +62,7 @@ void for_each_wall_node(const Walls<D>& walls, const grid::Grid<D>& g, Fn&& fn) 
   const auto& geo = g.geometry;
   for (int f = 0; f < 2 * D; ++f) {
     const FaceCondition<D>& c = walls[static_cast<std::size_t>(f)];
-    if (c.kind == WallKind::open) continue;
+    if (!reflects(c)) continue;
     const int a = f / 2;  // normal direction
     const bool low = (f % 2) == 0;
     const int face = (low ? 0 : geo.cells[static_cast<std::size_t>(a)]) + grid::ghost_layers;  // node coordinate g
@@ -98,12 +109,12 @@ void for_each_wall_node(const Walls<D>& walls, const grid::Grid<D>& g, Fn&& fn) 
   }
 }
 
-/// The upper faces whose ghost layers need their mirror blocks activated (every non-open one).
+/// The upper faces whose ghost layers need their mirror blocks activated (every reflecting one).
 template <int D>
 std::vector<int> mirrored_faces(const Walls<D>& walls) {
   std::vector<int> f;
   for (int a = 0; a < D; ++a)
-    if (walls[static_cast<std::size_t>(2 * a + 1)].kind != WallKind::open) f.push_back(2 * a + 1);
+    if (reflects(walls[static_cast<std::size_t>(2 * a + 1)])) f.push_back(2 * a + 1);
   return f;
 }
 

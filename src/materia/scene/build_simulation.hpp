@@ -310,6 +310,7 @@ boundary::Walls<D> walls_at(const Scene& s, Real t) {
   for (int f = 0; f < 2 * D; ++f) {
     const Wall& sw = s.walls[static_cast<std::size_t>(f)];
     w[static_cast<std::size_t>(f)].kind = sw.kind;
+    w[static_cast<std::size_t>(f)].friction = sw.friction;
     if (sw.kind == boundary::WallKind::velocity)
       for (int a = 0; a < D; ++a)
         w[static_cast<std::size_t>(f)].velocity[a] = sw.velocity[static_cast<std::size_t>(a)].eval_finite(v);

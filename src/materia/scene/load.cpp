@@ -140,12 +140,21 @@ void read_grid(toml::table& t, const std::string& file, Scene& s) {
     Wall& w = s.walls[static_cast<std::size_t>(f)];
     const toml::node* n = br.get(face);
     if (n && n->is_table()) {
-      TableReader vr(*bt.get(face)->as_table(), file, "[grid] boundary." + face, {"velocity"});
+      TableReader vr(*bt.get(face)->as_table(), file, "[grid] boundary." + face, {"velocity", "contact"});
+      if (vr.has("velocity") == vr.has("contact"))
+        br.fail(face, "a table face holds exactly one of { velocity = [...] } or { contact = friction }");
+      if (vr.has("contact")) {
+        w.kind = boundary::WallKind::contact;
+        w.friction = vr.real("contact", "-");
+        vr.non_negative("contact", w.friction);
+        continue;
+      }
       w.kind = boundary::WallKind::velocity;
       w.velocity = vr.expressions("velocity", s.dimension, "t");
       continue;
     }
-    if (n && !n->is_string()) br.fail(face, "must be \"slip\", \"fixed\", \"open\" or { velocity = [...] }");
+    if (n && !n->is_string())
+      br.fail(face, "must be \"slip\", \"fixed\", \"open\", \"contact\", { velocity = [...] } or { contact = mu }");
     const std::string k = br.choice(face, kinds, "slip");
     w.kind = *value_of(boundary::wall_choices, k);
   }

@@ -38,6 +38,7 @@ inline constexpr std::array<Named<ShapeKind>, 6> shape_choices = {{
 struct Wall {
   boundary::WallKind kind = boundary::WallKind::slip;
   std::vector<Expression> velocity;  ///< m/s, one per dimension (kind == velocity)
+  Real friction = 0;                 ///< Coulomb coefficient (kind == contact)
 };
 
 /// How a body moves: deformable, or rigid with a prescribed velocity, or rigid and free.

@@ -10,6 +10,7 @@
 #include "materia/parallel/exec.hpp"
 #include "materia/solver/checks.hpp"
 #include "materia/solver/simulation.hpp"
+#include "materia/solver/step_context.hpp"
 
 namespace materia::solver {
 
@@ -205,6 +206,45 @@ void penalty_forces(Simulation<D>& sim, Real dt) {
       q.nodes += static_cast<long>(ob.contacts[f].size());
       ob.contacts_valid = false;  // the particles move in this step
     });
+  }
+}
+
+/// The contact faces' springs on the grid of each deformable field, from the particles that touch
+/// a face at the step's start (boundary/contact_walls.hpp); each node's share of their impulse is
+/// kept for the friction (contact_wall_friction).
+template <int D, class S>
+void contact_wall_forces(Simulation<D>& sim, const StepContext<D>& c) {
+  constexpr std::size_t nw = 2 * D;
+  const std::size_t nf = sim.fields.size();
+  std::vector<Real> c0(sim.materials.size());
+  for (std::size_t m = 0; m < c0.size(); ++m) c0[m] = materials::rest_wave_speed<D>(sim.materials[m]);
+  auto wave_speed = [&](std::int32_t m) { return c0[static_cast<std::size_t>(m)]; };
+  sim.wall_shares.resize(nf);
+  sim.contact_log.wall.resize(nf * nw);
+  std::vector<boundary::WallSpring<D>> springs;
+  for (std::size_t f = 0; f < nf; ++f) {
+    auto& field = sim.fields[f];
+    sim.wall_shares[f].clear();
+    if (field.is_rigid()) continue;  // rigid bodies do not meet the walls
+    springs.clear();
+    boundary::find_wall_springs<D, S>(c.walls, sim.geometry(), sim.particles, field.begin, field.end, wave_speed,
+                                      springs);
+    std::array<Vec<D>, nw> impulse{};
+    boundary::deposit_wall_springs<D, S>(springs, field.grid, c.dt, sim.wall_shares[f], impulse);
+    for (std::size_t w = 0; w < nw; ++w) sim.contact_log.wall[f * nw + w].normal += impulse[w];
+    for (const auto& s : springs) sim.contact_log.wall[f * nw + static_cast<std::size_t>(s.face)].nodes += 1;
+  }
+}
+
+/// The contact faces' Coulomb friction on the end-of-step velocities of every deformable field.
+template <int D>
+void contact_wall_friction(Simulation<D>& sim, const StepContext<D>& c) {
+  constexpr std::size_t nw = 2 * D;
+  for (std::size_t f = 0; f < sim.fields.size() && f < sim.wall_shares.size(); ++f) {
+    auto& g = sim.fields[f].grid;
+    std::array<Vec<D>, nw> tangential{};
+    sim.contact_loss += boundary::wall_friction(c.walls_new, sim.wall_shares[f], g, g.velocity_new, tangential);
+    for (std::size_t w = 0; w < nw; ++w) sim.contact_log.wall[f * nw + w].tangential += tangential[w];
   }
 }
 

@@ -1,5 +1,5 @@
 // What acts on the grid and the particles beside the stress: multi-field contact, rigid bodies,
-// mesh obstacles and penalty obstacles. Each scheme calls these hook points at fixed places; each
+// mesh obstacles, penalty obstacles and contact walls. Each scheme calls these hook points at fixed places; each
 // hook does nothing for what the scene does not have.
 #pragma once
 #include <vector>
@@ -11,20 +11,25 @@
 namespace materia::solver {
 
 /// The hook points of a step, in the order a scheme reaches them:
-///   after_p2g            the deposits are on the grid (penalty springs, contact surfaces)
+///   after_p2g            the deposits are on the grid (penalty and contact-wall springs, contact surfaces)
 ///   splits_grid_solve    whether anything acts between the grid velocities and their update
 ///   on_grid_velocity     the rigid fields' velocities at t (every scheme, after v_i = p_i / m_i)
 ///   on_strain_rate_velocity  contact on the velocities that give the strain rate (USF, MUSL)
-///   after_grid_update    rigid velocities at t + dt, contact on v^new (recorded), mesh obstacles
+///   after_grid_update    rigid velocities at t + dt, contact on v^new (recorded), mesh obstacles,
+///                        contact-wall friction
 ///   end_of_step          the rigid bodies moved, mesh push-out, penalty contacts found again
 template <int D, class S>
 class Couplings {
  public:
-  explicit Couplings(const Simulation<D>& sim)
-      : contact_(sim.contact.multi_field()), penalty_(has_penalty_obstacles(sim)), obstacles_(!sim.obstacles.empty()) {}
+  Couplings(const Simulation<D>& sim, const StepContext<D>& c)
+      : contact_(sim.contact.multi_field()),
+        penalty_(has_penalty_obstacles(sim)),
+        obstacles_(!sim.obstacles.empty()),
+        walls_(boundary::has_contact_walls(c.walls)) {}
 
   void after_p2g(Simulation<D>& sim, const StepContext<D>& c) const {
     if (penalty_) timed(sim, Kernel::contact, [&] { penalty_forces<D, S>(sim, c.dt); });
+    if (walls_) timed(sim, Kernel::contact, [&] { contact_wall_forces<D, S>(sim, c); });
     if (contact_)
       timed(sim, Kernel::contact, [&] {
         sim.surfaces.resize(sim.fields.size());
@@ -62,6 +67,7 @@ class Couplings {
       });
     }
     if (obstacles_) timed(sim, Kernel::contact, [&] { collide_with_obstacles(sim); });
+    if (walls_) timed(sim, Kernel::contact, [&] { contact_wall_friction(sim, c); });
   }
 
   void end_of_step(Simulation<D>& sim, const StepContext<D>& c) const {
@@ -71,7 +77,7 @@ class Couplings {
   }
 
  private:
-  bool contact_, penalty_, obstacles_;
+  bool contact_, penalty_, obstacles_, walls_;
 };
 
 }  // namespace materia::solver

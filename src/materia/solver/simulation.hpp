@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "materia/boundary/contact_walls.hpp"
 #include "materia/boundary/obstacle.hpp"
 #include "materia/boundary/walls.hpp"
 #include "materia/contact/contact_law.hpp"
@@ -26,6 +27,7 @@ struct ContactLog {
   std::vector<contact::PairForce<D>> impulse;   ///< N s per pair of fields (as ContactResult::pair)
   std::vector<contact::PairForce<D>> obstacle;  ///< N s on each field from each obstacle, [field * obstacles + o]
   std::vector<long> pushed;                     ///< particle projections, [field * obstacles + o]
+  std::vector<contact::PairForce<D>> wall;      ///< N s on each field from each contact face, [field * 2D + face]
   Real since = 0;                               ///< s, time of the last row
 };
 
@@ -61,6 +63,8 @@ struct Simulation {
   std::vector<contact::RigidBody<D>> rigid_bodies;
   std::vector<int> rigid_of_body;             ///< per body: index into rigid_bodies, or -1
   std::vector<boundary::Obstacle> obstacles;  ///< static mesh obstacles (3D)
+  /// Per field: each node's share of the contact faces' spring impulse in the step (their friction).
+  std::vector<std::vector<boundary::WallShare<D>>> wall_shares;
   ContactLog<D> contact_log;
   /// Run-time warnings for the runner to print and log (it empties the list after each step).
   std::vector<std::string> warnings;

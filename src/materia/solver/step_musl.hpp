@@ -9,7 +9,7 @@ template <int D, class S>
 void step_musl(Simulation<D>& sim, Real dt) {
   using transfer::Advect;
   const StepContext<D> c = begin_step(sim, dt);
-  const Couplings<D, S> couple(sim);
+  const Couplings<D, S> couple(sim, c);
   p2g_and_grid_solve(sim, c, couple);  // as USL (step_usl.hpp)
   g2p_velocity<D, S>(sim, c, Advect::none);
   remap_momentum<D, S>(sim, c);

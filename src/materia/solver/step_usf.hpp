@@ -11,7 +11,7 @@ void step_usf(Simulation<D>& sim, Real dt) {
   using transfer::Advect;
   using transfer::Deposit;
   const StepContext<D> c = begin_step(sim, dt);
-  const Couplings<D, S> couple(sim);
+  const Couplings<D, S> couple(sim, c);
   bin_and_activate(sim, c);
   deposit<D, S>(sim, c, Deposit::momentum);
   halo::sum_partials_into_owners(sim);

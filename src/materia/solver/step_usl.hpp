@@ -37,7 +37,7 @@ void p2g_and_grid_solve(Simulation<D>& sim, const StepContext<D>& c, const Coupl
 template <int D, class S>
 void step_usl(Simulation<D>& sim, Real dt) {
   const StepContext<D> c = begin_step(sim, dt);
-  const Couplings<D, S> couple(sim);
+  const Couplings<D, S> couple(sim, c);
   p2g_and_grid_solve(sim, c, couple);
   const std::size_t problem = g2p_stress_and_check<D, S>(sim, c);  // G2P, stress, checks in one pass
   couple.end_of_step(sim, c);
