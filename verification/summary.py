@@ -1,7 +1,7 @@
 """Table of the measured errors and orders of every verification case (after `make verify`).
 
 Reads the <case>[_fast].json files the cases wrote and prints a Markdown table, with the tier of every
-check (physics: a target from physics or VERIFICATION.md; regression: a bound measured from this
+check (physics: a target from physics or verification/TARGETS.md; regression: a bound measured from this
 code's own past output; info: recorded, never fails), and a count per case and tier; also writes it
 to <results>/summary.md. JSONs written before the tiers existed show the tier as "?".
 """

@@ -5,14 +5,14 @@ Solid cylinder R = 0.1 m (I = m R^2 / 2), E = 1e7, rho = 1000, on a rigid floor,
 theta = 45 deg, Coulomb mu, from rest. No slip when mu >= tan(theta)/3: a = (2/3) g sin(theta).
 Slip otherwise: a = g (sin(theta) - mu cos(theta)), angular acceleration 2 mu g cos(theta) / R, so
 omega R / v_c = 2 mu cos / (sin - mu cos) = 2 mu / (1 - mu) at 45 deg.
-Targets (VERIFICATION.md), from t = 0.1 s on: v_c(t) / (a t) = 1.00 +- 0.03 for mu = 0.1 (slip) and
+Targets (verification/TARGETS.md), from t = 0.1 s on: v_c(t) / (a t) = 1.00 +- 0.03 for mu = 0.1 (slip) and
 mu = 0.5 (no slip); in the slip case omega R / v_c within 5 % of 2 mu / (1 - mu) = 0.2222. A single
 velocity field cannot slip: show it (deformable floor, one field; omega R / v_c must differ from
 0.2222 by more than 50 %).
 The cylinder is seeded on concentric rings (make_cylinder.ring_disk of example 06: a particle file
 written next to the results), so that its surface is round; scene.toml's lattice-seeded cylinder
 ends in flat facets and slides without spinning enough (run as information in full mode).
-Full: h = 0.005 m, asserts the VERIFICATION.md targets. Fast: h = 0.01 m, asserts the velocity targets
+Full: h = 0.005 m, asserts the verification/TARGETS.md targets. Fast: h = 0.01 m, asserts the velocity targets
 and the direction of friction (more friction: less acceleration, more spin) as physics, and what this
 grid meets with a margin as regression bounds (README.md). Both to t = 0.4 s, contact.detection = "distance";
 detection = "nodes" (mu = 0.5) is run and recorded as information.
@@ -145,9 +145,9 @@ def main():
     wr = sl["wR_over_vc_exact"]
     # Fast (h = 0.01, ring-seeded cylinder) measured: max |v_c/(a t) - 1| 0.12 % (slip), 1.07 % (no
     # slip); omega R / v_c 0.2075-0.2324 (slip: 6.6 % from exact), fitted 0.994 (no slip). Fast asserts the
-    # VERIFICATION.md velocity target (physics) and, as regression bounds, the tighter slip velocity bound
+    # verification/TARGETS.md velocity target (physics) and, as regression bounds, the tighter slip velocity bound
     # and the looser omega R / v_c band this grid meets; plus the direction of friction (physics).
-    v_tol = 0.03                                      # VERIFICATION.md, both cases
+    v_tol = 0.03                                      # verification/TARGETS.md, both cases
     for what, r_ in (("slip (mu = 0.1)", sl), ("no slip (mu = 0.5)", ro)):
         rep.physics(f"{what}: max |v_c/(a t) - 1|, t = 0.1..0.4 s, a = {r_['a_exact']:.4f}",
                     r_["v_ratio_dev_max"], f"<= {v_tol}", r_["v_ratio_dev_max"] <= v_tol)

@@ -2,7 +2,7 @@
 """C2 two elastic disks with contact: V7 with one velocity field per disk and frictionless
 multi-velocity-field contact (Bardenhagen et al. 2000) instead of one shared field.
 
-Targets (VERIFICATION.md): the disks must not stick; frictionless contact conserves energy within 3 %.
+Targets (verification/TARGETS.md): the disks must not stick; frictionless contact conserves energy within 3 %.
 Asserted for the primary variant, USF + FLIP (flip_ratio = 1) with detection "nodes":
 KE0 = 2.5133 J/m (seeded area); total momentum <= 1e-10 of one disk's; max |E/KE0 - 1| <= 0.03 to
 t = 3.5 s with E = kinetic + strain (NOT the total_energy column: its dissipated_energy counts the

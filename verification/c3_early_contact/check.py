@@ -5,7 +5,7 @@ the force on 'left' from contact.csv is measured before and at touch: the impuls
 t_touch as a fraction of the total, the force at 10, 50, 90 and 100 % of t_touch relative to the
 peak, the times the force first reaches 10 % and 50 % of its peak, and the peak.
 
-Targets (VERIFICATION.md: "must not interact before they touch (gap or distance-based detection,
+Targets (verification/TARGETS.md: "must not interact before they touch (gap or distance-based detection,
 Nairn's or Gao's corrections)"), for the methods meant to avoid early contact ("distance",
 "extrapolated", "penalty", "smoothing", "logistic"): impulse before touch <= 10 % of the total, and the 50 %-of-
 peak onset within [t_touch - 0.1 h / v_rel, t_touch + 0.2 h / v_rel] = [0.020, 0.035] s. "nodes" must

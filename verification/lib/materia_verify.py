@@ -3,7 +3,7 @@
 Each case lives in verification/<case>/check.py and is run as
     /usr/bin/python3 verification/<case>/check.py [--fast] --materia PATH --results DIR
 --fast runs the short version used by `make test`; without it the full case of
-VERIFICATION.md runs (`make verify`). Every check has a tier (TIERS below): "physics", "regression"
+verification/TARGETS.md runs (`make verify`). Every check has a tier (TIERS below): "physics", "regression"
 or "info". A case exits non-zero when a physics or a regression check is missed (info never fails),
 and writes DIR/<case>.json (measured errors, orders, targets, tier, pass/fail) and DIR/<case>.png.
 """
@@ -95,7 +95,7 @@ def order(errors, hs):
 # The tier of a check. Physics and regression checks both fail the run when missed (CI catches a change
 # of behaviour either way); they are reported apart so that a reader sees which claims are physics.
 TIERS = {
-    "physics": "a target from physics, VERIFICATION.md or the case's reference (closed form, conservation "
+    "physics": "a target from physics, verification/TARGETS.md or the case's reference (closed form, conservation "
                "law, the direction of an effect): must hold",
     "regression": "a bound measured from this code's own past output, to catch a change of behaviour: "
                   "not a physics target",

@@ -1,13 +1,13 @@
 #!/usr/bin/env python3
-"""V1 of VERIFICATION.md: axial vibration of an elastic bar (fixed-free), linear_in_f, v0 = 0.1.
+"""V1 of verification/TARGETS.md: axial vibration of an elastic bar (fixed-free), linear_in_f, v0 = 0.1.
 
 Full: 50 cells (h = 0.5, 2 particles per cell, CFL 0.1), 5 periods, for every shape with a smooth
 stencil (gimp, cpdi, bspline2, bspline3) x transfer (flip, apic) x scheme (usl, musl). Targets of
-VERIFICATION.md for each: max |v_cm - exact| <= 2% of 0.063662, period 10.00 +- 0.05 s, total energy
+verification/TARGETS.md for each: max |v_cm - exact| <= 2% of 0.063662, period 10.00 +- 0.05 s, total energy
 within 1% of 0.0625. PIC (bspline2, USL) is run to show its damping. The same matrix at 25 cells is
 recorded in the results JSON (not asserted: FLIP there sits at 2.2-4.2%, see README.md).
 --fast: 25 cells, gimp and bspline2, flip and apic, USL, 5 periods: energy (1 %) and the period band of
-VERIFICATION.md (physics), the v_cm error and a tighter period band measured at 25 cells (regression),
+verification/TARGETS.md (physics), the v_cm error and a tighter period band measured at 25 cells (regression),
 and the v_cm error of bspline2/FLIP falling from 25 to 50 cells (physics: one more run).
 """
 import os
@@ -25,7 +25,7 @@ OMEGA = np.pi / (2 * L) * C
 AMP = 2 * V0 / np.pi          # 0.063662
 E0 = V0**2 * L / 4            # 0.0625
 
-# Full targets (VERIFICATION.md) and fast regression bounds (25 cells, measured: v_cm error gimp/flip 2.18%,
+# Full targets (verification/TARGETS.md) and fast regression bounds (25 cells, measured: v_cm error gimp/flip 2.18%,
 # gimp/apic 1.11%, bspline2/flip 3.40%, bspline2/apic 1.94%; period error <= 0.011 s; energy <= 0.73%).
 FULL = {"vcm": 0.02, "period": 0.05, "energy": 0.01}
 FAST = {"vcm": 0.04, "period": 0.02, "energy": 0.01}
@@ -85,7 +85,7 @@ def main():
         if cfg in asserted and args.fast:  # fast: the v_cm and period bounds are this code's measured values
             rep.regression(f"{name}: max |v_cm - exact| / 0.063662", m["vcm_error"], f"<= {tg['vcm']}",
                            m["vcm_error"] <= tg["vcm"])
-            rep.physics(f"{name}: period (s), VERIFICATION.md band", m["period"], f"10.00 +- {FULL['period']}",
+            rep.physics(f"{name}: period (s), verification/TARGETS.md band", m["period"], f"10.00 +- {FULL['period']}",
                         abs(m["period"] - 10.0) <= FULL["period"])
             rep.regression(f"{name}: period (s)", m["period"], f"10.00 +- {tg['period']}",
                            abs(m["period"] - 10.0) <= tg["period"])

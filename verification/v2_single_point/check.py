@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""V2 of VERIFICATION.md: a single material point in one cell (hencky_1d, linear shape, dt = 1e-3).
+"""V2 of verification/TARGETS.md: a single material point in one cell (hencky_1d, linear shape, dt = 1e-3).
 
 MUSL (the target): |v - v0 cos(2 pi t)| < 1e-2 v0 and |x - 0.5 exp[(v0/2pi) sin(2 pi t)]| < 1e-3 x0
 over 5 periods. USL (shown): its velocity amplitude decays like exp(-omega^2 dt t / 2).
@@ -18,7 +18,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 SCENE = os.path.join(HERE, "scene.toml")
 V0, X0, OMEGA, DT = 0.1, 0.5, 2 * np.pi, 1.0e-3
 
-# Targets. Full (5 periods): VERIFICATION.md for MUSL; USL's decay rate within 5% of omega^2 dt / 2
+# Targets. Full (5 periods): verification/TARGETS.md for MUSL; USL's decay rate within 5% of omega^2 dt / 2
 # (measured 0.5%). Fast (2 periods), measured: MUSL 3.17e-3 v0 and 1.95e-4 x0, USL rate within 1.0%.
 FULL = {"periods": 5, "v_tol": 1e-2, "x_tol": 1e-3, "usl_rate_tol": 0.05}
 FAST = {"periods": 2, "v_tol": 5e-3, "x_tol": 3e-4, "usl_rate_tol": 0.05}
@@ -61,7 +61,7 @@ def main():
     t_e, v, t_x, x = simulate(args, "musl", tg["periods"], tag)
     v_err = np.max(np.abs(v - exact(t_e)[0])) / V0
     x_err = np.max(np.abs(x - exact(t_x)[1])) / X0
-    # VERIFICATION.md's bounds hold over any part of the 5 periods: physics in both modes; fast mode also
+    # verification/TARGETS.md's bounds hold over any part of the 5 periods: physics in both modes; fast mode also
     # keeps its tighter bounds measured over 2 periods (regression).
     rep.physics("MUSL max |v - exact| / v0", v_err, f"< {FULL['v_tol']}", v_err < FULL["v_tol"])
     rep.physics("MUSL max |x - exact| / x0", x_err, f"< {FULL['x_tol']}", x_err < FULL["x_tol"])

@@ -1,14 +1,14 @@
 #!/usr/bin/env python3
-"""V3 of VERIFICATION.md: large-amplitude fixed-free bar (linear_in_f) and convergence orders.
+"""V3 of verification/TARGETS.md: large-amplitude fixed-free bar (linear_in_f) and convergence orders.
 
 Exact: u(X, t) = (v0/omega1) sin(beta1 X) sin(omega1 t). Error: the L2 (RMS, volume-weighted over the
 particles, X = position - displacement) displacement error at t = T1 = 10 s divided by the peak tip
 displacement v0/omega1. Refinement at fixed 2 particles per cell and CFL 0.1 (FLIP, USL).
 Full: v0/c = 0.05, 0.1, 0.2; 25, 50, 100, 200 cells; gimp, cpdi, bspline2, bspline3 asserted against
-VERIFICATION.md (error at 50 cells <= 1%, every successive order >= 1.7); linear run and recorded
+verification/TARGETS.md (error at 50 cells <= 1%, every successive order >= 1.7); linear run and recorded
 (grid-crossing error: it inverts particles or does not converge), not asserted.
 --fast: v0/c = 0.1, 25, 50, 100 cells: the error at 50 cells, the errors falling with h and the orders
-of cpgimp, cpdi and bspline3 against VERIFICATION.md (physics), measured orders (regression).
+of cpgimp, cpdi and bspline3 against verification/TARGETS.md (physics), measured orders (regression).
 """
 import os
 import subprocess
@@ -27,9 +27,9 @@ OMEGA = BETA * C
 T1 = 4 * L / C  # 10 s
 SHAPES = ("gimp", "cpgimp", "cpdi", "bspline2", "bspline3")
 
-# Full: VERIFICATION.md. Fast (v0/c = 0.1, 25/50/100 cells), measured: e(50) = 1.20e-3 gimp, 9.16e-4 cpdi,
+# Full: verification/TARGETS.md. Fast (v0/c = 0.1, 25/50/100 cells), measured: e(50) = 1.20e-3 gimp, 9.16e-4 cpdi,
 # 1.55e-3 bspline2, 1.48e-3 bspline3; orders cpgimp 1.99 2.00, cpdi 1.99 1.99, bspline3 2.00 1.98 (physics:
-# >= 1.7 of VERIFICATION.md; regression: >= 1.9 for cpdi and bspline3); gimp 1.61 0.19 and bspline2 1.61
+# >= 1.7 of verification/TARGETS.md; regression: >= 1.9 for cpdi and bspline3); gimp 1.61 0.19 and bspline2 1.61
 # 0.61 (information: they stall, see README.md). Every smooth shape's error falls with h (physics).
 FULL = {"ratios": (0.05, 0.1, 0.2), "cells": (25, 50, 100, 200), "e50": 0.01, "order": 1.7,
         "order_shapes": SHAPES}
@@ -110,13 +110,13 @@ def main():
                 rep.physics(f"{key}: orders {cells}", [round(o, 3) for o in orders], f"each >= {tg['order']}",
                             ok_errs and min(orders) >= tg["order"])
                 continue
-            # Fast: the direction (no constant), VERIFICATION.md's order where this grid meets it, and the
+            # Fast: the direction (no constant), verification/TARGETS.md's order where this grid meets it, and the
             # measured orders (regression); gimp and bspline2 stall at 2 ppc (README.md): information.
             rep.physics(f"{key}: L2 error falls with each refinement, {cells} cells", errs, "e(25) > e(50) > e(100)",
                         ok_errs and all(b < a for a, b in zip(errs, errs[1:])))
             shown = [round(o, 3) for o in orders]
             if shape in FAST["physics_order_shapes"]:
-                rep.physics(f"{key}: orders {cells} (VERIFICATION.md order)", shown, f"each >= {FULL['order']}",
+                rep.physics(f"{key}: orders {cells} (verification/TARGETS.md order)", shown, f"each >= {FULL['order']}",
                             ok_errs and min(orders) >= FULL["order"])
             else:
                 rep.info(f"{key}: orders {cells}", shown, f"each >= {FULL['order']}",

@@ -1,4 +1,4 @@
-"""V4: elastic column under self-weight (VERIFICATION.md), 1D, linear_in_f.
+"""V4: elastic column under self-weight (verification/TARGETS.md), 1D, linear_in_f.
 
 Static solution for P = E (F - 1), base fixed, top free, gravity g downward:
   sigma(X) = -rho0 g (L - X),  u(X) = -(rho0 g / E) (L X - X^2 / 2),  u_top = -rho0 g L^2 / (2 E) = -1.000.
@@ -22,10 +22,10 @@ SCALE = 0.01 * RHO0 * G * L  # 1% of rho0 g L = 400 Pa
 SHAPES = ["linear", "gimp", "cpgimp", "bspline2", "bspline3", "cpdi"]
 SMOOTH = ["gimp", "cpgimp", "bspline2", "bspline3", "cpdi"]
 
-# Targets. Full: VERIFICATION.md V4 (stress target for GIMP and the B-splines; CPDI is reported).
+# Targets. Full: verification/TARGETS.md V4 (stress target for GIMP and the B-splines; CPDI is reported).
 # Fast: the coarse, short run's own bounds, measured (u_top -0.99975 .. -1.00008, stress error at most
 # 1.68% (GIMP), 1.04% (CPDI), 0.70% (bspline2), 0.49% (bspline3), linear 46%) and set with some margin:
-# regression; physics in fast mode: u_top in VERIFICATION.md's band and below 0, the mean stress < 0.
+# regression; physics in fast mode: u_top in verification/TARGETS.md's band and below 0, the mean stress < 0.
 FULL = {"utop_tol": 0.02, "stress_tol": 1.0, "stress_shapes": ["gimp", "cpgimp", "bspline2", "bspline3"]}
 FAST = {"utop_tol": 0.005, "stress_tol": 2.0, "stress_shapes": SMOOTH}
 LINEAR_SPIKE = 10.0  # linear shape functions show grid-crossing spikes (measured 46-47%): information only
@@ -56,9 +56,9 @@ def main():
     mode = "fast" if fast else "full"
     for shape in SMOOTH:
         u = res[shape]["utop"]
-        if fast:  # the VERIFICATION.md band and the sign of gravity (physics); the measured band (regression)
+        if fast:  # the verification/TARGETS.md band and the sign of gravity (physics); the measured band (regression)
             rep.physics(f"{shape}: u_top has the sign of gravity (downward) ({mode})", round(u, 5), "< 0", u < 0)
-            rep.physics(f"{shape}: u_top, VERIFICATION.md band ({mode})", round(u, 5), f"{UTOP} +- {FULL['utop_tol']}",
+            rep.physics(f"{shape}: u_top, verification/TARGETS.md band ({mode})", round(u, 5), f"{UTOP} +- {FULL['utop_tol']}",
                         abs(u - UTOP) <= FULL["utop_tol"])
             rep.regression(f"{shape}: u_top ({mode})", round(u, 5), f"{UTOP} +- {tgt['utop_tol']}",
                            abs(u - UTOP) <= tgt["utop_tol"])

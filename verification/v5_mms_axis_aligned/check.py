@@ -25,7 +25,7 @@ T_END = 2.0 / C
 PHI = (0.0, math.pi)
 AMP_TOKEN = "1.0e-4"  # the amplitude literal of scene.toml
 
-# (A, shapes, cells per side, targets). Full: VERIFICATION.md V5. Fast: VERIFICATION.md's order for each
+# (A, shapes, cells per side, targets). Full: verification/TARGETS.md V5. Fast: verification/TARGETS.md's order for each
 # amplitude (physics) and the coarse runs' own bounds (regression),
 # measured (A = 1e-4, N = 8, 16, 32: orders 2.02-2.07, errors at N = 32 of 1.25e-2 (bspline2) and
 # 6.1e-3 (GIMP, CPDI); A = 0.05, N = 8, 16: orders 2.03 (GIMP), 2.05 (CPDI), errors at N = 16 of
@@ -83,9 +83,9 @@ def main():
             rep.data[f"A={A:g} {shape}"] = {"N": study["N"], "error": errs, "orders": orders}
             print(f"A = {A:g} {shape}: errors {['%.4e' % e for e in errs]} orders {['%.3f' % o for o in orders]}")
             span = f"N={study['N'][0]}..{study['N'][-1]}"
-            if fast:  # VERIFICATION.md's order for this amplitude (physics), the measured one (regression)
+            if fast:  # verification/TARGETS.md's order for this amplitude (physics), the measured one (regression)
                 phys = next(f["order"] for f in FULL if f["A"] == A)
-                rep.physics(f"A={A:g} {shape}: min order {span}, VERIFICATION.md order ({mode})",
+                rep.physics(f"A={A:g} {shape}: min order {span}, verification/TARGETS.md order ({mode})",
                             round(min(orders), 3), f">= {phys}", min(orders) >= phys)
             rep.check(f"A={A:g} {shape}: min order {span} ({mode})", round(min(orders), 3), f">= {study['order']}",
                       min(orders) >= study["order"], tier="regression" if fast else "physics")

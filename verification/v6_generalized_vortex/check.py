@@ -7,7 +7,7 @@ motion as a guard against typos). Error measure: the volume-weighted L2 norm of 
 the particles, divided by the peak displacement d_peak = 2 sin(1/2) = 0.9589 m (R = 1, t = 0.5).
 
 Full: bspline2 and cpdi (APIC, USL, 6 x 6 particles per cell) on 32, 64, 128 cells across [-1.5, 1.5]^2,
-compared at t = 0.5 and t = 1. Targets (VERIFICATION.md): e <= 2e-2 at 64 cells, order >= 1.5.
+compared at t = 0.5 and t = 1. Targets (verification/TARGETS.md): e <= 2e-2 at 64 cells, order >= 1.5.
 Fast: the same two shapes on 32 and 64 cells, compared at t = 0.25 only (targets in README.md).
 """
 import os
@@ -28,7 +28,7 @@ WIDTH = 3.0
 
 FULL = {"cells": [32, 64, 128], "times": [0.5, 1.0], "ppc": 6, "target": 2e-2, "order": 1.5}
 # Fast mode, measured (README.md): bspline2 e64 = 3.02e-2, order 1.76; cpdi e64 = 1.33e-2, order 2.04. The e64
-# bounds are regression bounds; the order target is VERIFICATION.md's (physics).
+# bounds are regression bounds; the order target is verification/TARGETS.md's (physics).
 FAST = {"cells": [32, 64], "times": [0.25], "ppc": {"bspline2": 4, "cpdi": 6},
         "target": {"bspline2": 3.5e-2, "cpdi": 1.6e-2}, "order": 1.5}
 SHAPES = ["bspline2", "cpdi"]

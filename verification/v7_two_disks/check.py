@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """V7 two elastic disks (Sulsky, Chen & Schreyer 1994), one velocity field.
 
-Targets (VERIFICATION.md): KE0 = 2.5133 J/m; total momentum zero to round-off; total energy
+Targets (verification/TARGETS.md): KE0 = 2.5133 J/m; total momentum zero to round-off; total energy
 within 3 % of KE0 up to t = 3.5 s with MUSL and FLIP (Sulsky's original velocity update, flip_ratio = 1);
 the disks rebound and separate. APIC and the FLIP/PIC blend (0.99) are run too and recorded
 (information, not asserted: they dissipate more; see README.md).

@@ -17,7 +17,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 SCENE = os.path.join(HERE, "scene.toml")
 TURNS = 10
 T_END = TURNS * np.pi            # omega = 2 rad/s: one turn is pi s
-TOL_CONSERVED = 1e-10            # VERIFICATION.md V8, double precision
+TOL_CONSERVED = 1e-10            # verification/TARGETS.md V8, double precision
 PIC_LOSS_MIN = 0.5               # PIC must visibly lose L: |L/L0 - 1| at the end above this
 
 
