@@ -734,7 +734,7 @@ def case_list(tmp):
         "shapes": ["linear", "gimp", "cpdi", "bspline2", "bspline3"],
         "transfers": ["pic", "flip", "apic", "mls"],
         "schemes": ["usf", "usl", "musl"],
-        "boundaries": ["slip", "fixed", "open", "velocity"],
+        "boundaries": ["slip", "fixed", "open", "velocity", "contact"],
     }
     for topic, words in expect.items():
         code, out, err = run(["list", topic])
@@ -755,6 +755,25 @@ def case_list(tmp):
                 continue  # written as a table, { velocity = [...] }
             code, _, err = run(["check", scene, "--set", "%s=%s" % (key, name)])
             check(code == 0, "list %s names %r, which check refuses: %s" % (topic, name, err.strip()[-300:]))
+    # The key topics list exactly the keys the reader takes (its "unknown key" message names them).
+    here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "examples")
+    rigid = os.path.join(here, "08_free_rigid_body", "scene.toml")
+    with open(os.path.join(here, "05_ball_in_bowl", "scene.toml")) as f:
+        bowl = f.read().replace('mesh = "bowl.stl"', 'mesh = "%s"\nnosuch = 1' % os.path.join(here, "05_ball_in_bowl",
+                                                                                          "bowl.stl"))
+    with open(rigid) as f:
+        load = f.read() + '\n[[load]]\nbodies = ["slab"]\nbody_force = [0, 0]\nnosuch = 1\n'
+    for topic, args in (("contact", [rigid, "--set", "contact.nosuch=1"]), ("output", [rigid, "--set", "output.nosuch=1"]),
+                        ("limits", [rigid, "--set", "limits.nosuch=1"]),
+                        ("obstacles", [write(os.path.join(tmp, "bowl.toml"), bowl)]),
+                        ("loads", [write(os.path.join(tmp, "load.toml"), load)])):
+        _, out, _ = run(["list", topic])
+        listed = {l.split()[0] for l in out.splitlines()[1:] if l.startswith("  ") and l.split()}
+        code, _, err = run(["check"] + args)
+        m = re.search(r"valid: ([^)]*)\)", err)
+        check(code == 2 and m, "%s: an unknown key is not refused with the valid keys: %r" % (topic, err))
+        valid = {k.strip() for k in m.group(1).split(",")}
+        check(listed == valid, "list %s shows %s; the reader takes %s" % (topic, sorted(listed), sorted(valid)))
     code, _, err = run(["list", "matrials"])
     check(code == 2, "list of an unknown topic: exit %d, expected 2" % code)
     check("materials" in err, "no suggestion for an unknown topic: %r" % err)

@@ -11,8 +11,8 @@
 namespace materia::app {
 
 const std::vector<std::string>& list_topics() {
-  static const std::vector<std::string> t = {"materials",  "shapes",     "transfers", "schemes",
-                                             "boundaries", "geometries", "fields"};
+  static const std::vector<std::string> t = {"materials", "shapes",  "transfers", "schemes", "boundaries", "geometries",
+                                             "fields",    "contact", "obstacles", "loads",   "output",     "limits"};
   return t;
 }
 
@@ -74,6 +74,42 @@ int list(const std::string& topic) {
     row("difference", "[keep, remove]");
     row("intersection", "[g1, g2, ...]");
     row("file", "\"points.csv\": columns x, y[, z], volume (relative to the scene)");
+  } else if (topic == "contact") {
+    std::printf("Multi-field contact ([contact]; docs/scene.md, \"Contact and rigid bodies\"):\n");
+    row("fields", "\"body\" (default), \"material\" or \"single\": what gets its own velocity field");
+    row("friction", "Coulomb coefficient of every pair, or \"stick\" [default 0]");
+    row("detection",
+        "nodes (default), distance, extrapolated, penalty, smoothing, logistic: when a node is in contact");
+    row("normal", "average (default), mass_gradient, volume_gradient, logistic: the contact normal");
+    row("surface_offset", "cells: the cutoff of detection = \"distance\" [default 0.85 bspline2, 1.0 bspline3, 0.8]");
+    row("compression", "true: also in contact while the normal traction is compressive [default false]");
+    row("penalty_exponent", "gamma of detection = \"penalty\" [default 2]");
+    row("smoothing_alpha", "alpha of detection = \"smoothing\" [default 1]");
+    row("smoothing_beta", "beta of detection = \"smoothing\" [default 2]");
+    row("pair", "[[contact.pair]] bodies = [\"a\", \"b\"] (materials = [...] by material), friction = mu: one pair");
+  } else if (topic == "obstacles") {
+    std::printf("Triangle-mesh obstacles ([[obstacle]], 3D; they do not move):\n");
+    row("name", "names it in contact.csv and messages (required)");
+    row("mesh", "ASCII or binary STL, relative to the scene (required): a closed surface or a height field");
+    row("friction", "Coulomb coefficient or \"stick\" [default 0]");
+    row("method", "\"penalty\" (default): springs on the particles; \"grid\": the grid collider");
+    row("scale", "x -> scale x + translate [default 1]");
+    row("translate", "m, [dx, dy, dz] [default 0]");
+  } else if (topic == "loads") {
+    std::printf("Body forces ([[load]], any number):\n");
+    row("bodies", "the body names it acts on (required, non-empty)");
+    row("body_force", "m/s^2, a D-array of numbers or expressions of x y z X Y Z t (required)");
+  } else if (topic == "output") {
+    std::printf("What is written ([output]):\n");
+    row("every", "s between particle frames; 0 = the first and last only [default end_time / 10]");
+    row("energy_every", "s between energy.csv rows; 0 = every step [default every / 10]");
+    row("fields", "\"all\" (default) or a list of `materia list fields`");
+    row("grid", "true: also grid frames (grid.pvd, .vti) at the particle frame times [default false]");
+  } else if (topic == "limits") {
+    std::printf("Bounds past which check and run refuse a scene ([limits]; raise them if you mean it):\n");
+    row("steps", "time steps to end_time at the step of t = 0 [default 1e8]");
+    row("frames", "particle files: end_time / output.every [default 1e4]");
+    row("energy_rows", "energy.csv rows: end_time / output.energy_every [default 1e7]");
   } else if (topic == "fields") {
     std::printf("Particle output fields ([output] fields = \"all\" or a list):\n");
     for (const auto& f : scene::particle_field_names()) std::printf("  %s\n", f.c_str());
