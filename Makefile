@@ -37,7 +37,9 @@ verify: build
 
 # The bad-input corpus and the mutation fuzzer (tests/integration/fuzz_test.py; the fast tier runs
 # them on the release build) under AddressSanitizer + UndefinedBehaviorSanitizer. Only the materia
-# executable is built (at -O1, in build/asan): about 30 minutes on 2 cores the first time.
+# executable is built (at -O1, in build/asan): about 35 minutes on 2 cores the first time. After an
+# interrupted `make asan`, remove build/asan: objects finished before the interruption may lack
+# their header dependencies and stay stale (a sanitizer then reports the mismatched layouts).
 ASAN_BUILD ?= build/asan
 FUZZ_RUNS  ?= 300
 
