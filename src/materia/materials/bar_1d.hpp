@@ -7,8 +7,8 @@
 namespace materia::materials {
 
 /// 1D material linear in F: first Piola stress P = E (F - 1), W = E/2 (F - 1)^2. The wave
-/// equation is then linear in the displacement, so the bar solutions of VERIFICATION.md V1/V3
-/// are exact at any amplitude. Cauchy stress sigma = P F / J = P in 1D.
+/// equation is then linear in the displacement, so the bar solutions of verification/TARGETS.md
+/// V1 and V3 are exact at any amplitude. Cauchy stress sigma = P F / J = P in 1D.
 struct LinearInF {
   static constexpr const char* name = "linear_in_f";
   static constexpr const char* summary = "1D benchmark: P = E (F - 1)";
@@ -36,7 +36,7 @@ struct LinearInF {
 };
 
 /// 1D Hencky material: Kirchhoff stress tau = E ln F, sigma = tau / F, W = E/2 (ln F)^2.
-/// With it the single-point problem of VERIFICATION.md V2 has a closed form.
+/// With it the single-point problem of verification/TARGETS.md V2 has a closed form.
 struct Hencky1D {
   static constexpr const char* name = "hencky_1d";
   static constexpr const char* summary = "1D benchmark: Kirchhoff stress tau = E ln F";
