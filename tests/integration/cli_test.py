@@ -786,6 +786,7 @@ def case_check(tmp):
     scene = write(os.path.join(tmp, "scene.toml"), text)
     code, out, err = run(["check", scene])
     check(code == 0, "check: exit %d: %s" % (code, err))
+    check(re.search(r"^\s*particles:\s+\d+ in 1 body$", out, re.M), "check: not '... in 1 body':\n%s" % out)
 
     def number(label):
         m = re.search(r"^\s*%s:\s+([-+\deE.]+)" % label, out, re.M)

@@ -1,6 +1,8 @@
 // Signals, clocks and build facts.
 #include "materia/app/console.hpp"
 
+#include <cmath>
+
 #include <unistd.h>
 #include <chrono>
 
@@ -42,7 +44,10 @@ double wall_seconds() {
 
 std::string format_duration(double s) {
   char buf[64];
-  if (s < 60)
+  if (!(s >= 0) || !std::isfinite(s)) return "unknown";  // no rate yet, or the clock does not advance
+  if (s >= 3600.0 * 1e5)
+    std::snprintf(buf, sizeof buf, "%.3g h", s / 3600);  // beyond an int's seconds
+  else if (s < 60)
     std::snprintf(buf, sizeof buf, "%.1f s", s);
   else if (s < 3600)
     std::snprintf(buf, sizeof buf, "%dm %02ds", static_cast<int>(s) / 60, static_cast<int>(s) % 60);

@@ -157,7 +157,8 @@ int run_loop(const scene::Scene& sc, const RunOptions& o) {
     std::ostringstream s;
     s << "materia " << version() << ": " << sc.path << " (" << D << "D, " << np << " particles, "
       << scene::shape_name(sc.shape) << ", " << scene::transfer_name(sc.settings.transfer) << ", "
-      << scene::scheme_name(sc.settings.scheme) << ", " << omp_get_max_threads() << " threads) -> " << o.output;
+      << scene::scheme_name(sc.settings.scheme) << ", " << omp_get_max_threads()
+      << (omp_get_max_threads() == 1 ? " thread) -> " : " threads) -> ") << o.output;
     say(s.str());
     out.log("command: " + o.command_line);
     auto names = [](const std::vector<std::string>& v) {
@@ -244,7 +245,10 @@ int run_loop(const scene::Scene& sc, const RunOptions& o) {
       if (!o.quiet && (now - last_progress > (tty ? 0.5 : 10.0))) {
         last_progress = now;
         const double rate = double(np) * double(sim.step) / (now - t0);
-        const double eta = (now - t0) * (end - sim.time) / std::max(sim.time, 1e-300);
+        // To end_time at the simulated-time rate so far, or to --steps N if that comes first.
+        double eta = (now - t0) * (end - sim.time) / std::max(sim.time, 1e-300);
+        if (o.max_steps >= 0 && sim.step > 0)
+          eta = std::min(eta, (now - t0) * double(o.max_steps - sim.step) / double(sim.step));
         std::fprintf(stderr, "%sstep %ld  t = %.4g / %.4g s  wall %s  ETA %s  %.3g particle-steps/s%s",
                      tty ? "\r\033[K" : "", sim.step, sim.time, end, format_duration(now - t0).c_str(),
                      format_duration(eta).c_str(), rate, tty ? "" : "\n");
@@ -322,7 +326,8 @@ int check_dimension(const scene::Scene& sc) {
   for (int a = 0; a < D; ++a) std::printf("%s%d", a ? " x " : "", sim->geometry().cells[static_cast<std::size_t>(a)]);
   std::printf(" cells of %g m (%lld nodes with ghost layers)\n", sc.cell_size,
               static_cast<long long>(sim->geometry().node_count()));
-  std::printf("  particles:        %zu in %zu bodies\n", sim->particles.size(), sc.bodies.size());
+  std::printf("  particles:        %zu in %zu %s\n", sim->particles.size(), sc.bodies.size(),
+              sc.bodies.size() == 1 ? "body" : "bodies");
   for (std::size_t b = 0; b < sc.bodies.size(); ++b) {
     std::size_t n = 0;
     for (auto bi : sim->particles.body) n += static_cast<std::size_t>(bi) == b;
