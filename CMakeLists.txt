@@ -74,6 +74,7 @@ set(MATERIA_SOURCES
   src/materia/app/run_2d.cpp
   src/materia/app/run_3d.cpp
   src/materia/app/cli.cpp
+  src/materia/app/threads.cpp
 )
 # glibc's vector math library (libc6-dev): the stress update takes ln J of 8 particles per call.
 find_library(MATERIA_LIBMVEC mvec)

@@ -9,7 +9,7 @@ include(GoogleTest)
 gtest_discover_tests(materia_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT ${MATERIA_TEST_ENV})
 
 # Integration tests of the command line (tests/integration/cli_test.py): one ctest test per case.
-set(MATERIA_CLI_CASES unknown_flag missing_scene bad_scene output_directory steps threads_2d threads_3d threads_energy
+set(MATERIA_CLI_CASES unknown_flag missing_scene bad_scene output_directory steps threads_default threads_2d threads_3d threads_energy
     threads_single threads_contact free_rigid_momentum obstacle_penalty_rest obstacle_penalty_incline free_rigid_angular_3d sparse_domain particle_leaves_grid sigterm list check
     check_obstacle grid_too_large runaway sigint_setup non_finite names_and_meshes)
 foreach(case ${MATERIA_CLI_CASES})

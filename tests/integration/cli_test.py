@@ -287,6 +287,32 @@ def compare_threads(tmp, text, label, steps):
     return outs
 
 
+def case_threads_default(tmp):
+    """The default thread count (one per 50,000 particles, at most one per core) and the passive wait
+    policy materia chooses when the environment sets none (app/threads.hpp)."""
+    scene = write(os.path.join(tmp, "scene.toml"), scene_2d(every=0.0005))
+    env = {k: v for k, v in os.environ.items() if k not in ("OMP_NUM_THREADS", "OMP_WAIT_POLICY", "GOMP_SPINCOUNT")}
+
+    def info(extra_env, args=()):
+        out = os.path.join(tmp, "out_%d" % len(os.listdir(tmp)))
+        p = subprocess.run([MATERIA, "run", scene, "--output", out, "--steps", "1", "--quiet"] + list(args),
+                           capture_output=True, text=True, timeout=120, env=dict(env, **extra_env))
+        check(p.returncode == 0, "exit %d: %s" % (p.returncode, p.stderr))
+        return read_json(os.path.join(out, "run.json"))
+
+    d = info({})  # 256 particles: one thread whatever the cores
+    check(d["threads"] == 1 and d["threads_chosen_by"].startswith("one per 50000 particles"),
+          "256 particles: %s threads (%s), expected 1 by the default rule" % (d["threads"], d["threads_chosen_by"]))
+    check(d["wait_policy"] == "passive (materia's default)", "wait policy %r, expected materia's passive" % d["wait_policy"])
+    d = info({"OMP_WAIT_POLICY": "active", "OMP_NUM_THREADS": "2"})
+    check(d["threads"] == 2 and d["threads_chosen_by"] == "OMP_NUM_THREADS", "OMP_NUM_THREADS=2 gave %s (%s)" %
+          (d["threads"], d["threads_chosen_by"]))
+    check(d["wait_policy"] == "active (OMP_WAIT_POLICY)", "the user's OMP_WAIT_POLICY was not kept: %r" % d["wait_policy"])
+    d = info({"GOMP_SPINCOUNT": "1000"}, ["--threads", "2"])
+    check(d["threads"] == 2 and d["threads_chosen_by"] == "--threads", "--threads 2 gave %s" % d["threads"])
+    check(d["wait_policy"] == "GOMP_SPINCOUNT=1000", "GOMP_SPINCOUNT was not kept: %r" % d["wait_policy"])
+
+
 def case_threads_2d(tmp):
     compare_threads(tmp, scene_2d(cell_size=0.025, every=0.001), "apic_gimp", 40)
     compare_threads(tmp, scene_2d(cell_size=0.025, every=0.001, shape="bspline3", transfer="mls", scheme="usf"),

@@ -2,13 +2,16 @@
 """V1 of verification/TARGETS.md: axial vibration of an elastic bar (fixed-free), linear_in_f, v0 = 0.1.
 
 Full: 50 cells (h = 0.5, 2 particles per cell, CFL 0.1), 5 periods, for every shape with a smooth
-stencil (gimp, cpdi, bspline2, bspline3) x transfer (flip, apic) x scheme (usl, musl). Targets of
+stencil (gimp, cpdi, bspline2, bspline3) x transfer (flip, apic) x scheme (usl, musl), and MLS-MPM
+(transfer mls, whose internal force comes from the affine matrix: bspline2, bspline3 x usl, musl),
+20 variants. Targets of
 verification/TARGETS.md for each: max |v_cm - exact| <= 2% of 0.063662, period 10.00 +- 0.05 s, total energy
 within 1% of 0.0625. PIC (bspline2, USL) is run to show its damping. The same matrix at 25 cells is
 recorded in the results JSON (not asserted: FLIP there sits at 2.2-4.2%, see README.md).
---fast: 25 cells, gimp and bspline2, flip and apic, USL, 5 periods: energy (1 %) and the period band of
-verification/TARGETS.md (physics), the v_cm error and a tighter period band measured at 25 cells (regression),
-and the v_cm error of bspline2/FLIP falling from 25 to 50 cells (physics: one more run).
+--fast: 25 cells, gimp and bspline2 x flip and apic, and bspline2 and bspline3 x mls, USL, 5 periods: energy
+(1 %) and the period band of verification/TARGETS.md (physics), the v_cm error and a tighter period band measured
+at 25 cells (regression), and the v_cm error of bspline2/FLIP and bspline2/MLS falling from 25 to 50 cells
+(physics: two more runs).
 """
 import os
 import sys
@@ -27,8 +30,11 @@ E0 = V0**2 * L / 4            # 0.0625
 
 # Full targets (verification/TARGETS.md) and fast regression bounds (25 cells, measured: v_cm error gimp/flip 2.18%,
 # gimp/apic 1.11%, bspline2/flip 3.40%, bspline2/apic 1.94%; period error <= 0.011 s; energy <= 0.73%).
+# MLS (measured at 25 cells: v_cm error bspline2 1.61%, bspline3 2.04%; period error <= 0.006 s; energy <= 0.58%)
+# is held to the same bounds.
 FULL = {"vcm": 0.02, "period": 0.05, "energy": 0.01}
 FAST = {"vcm": 0.04, "period": 0.02, "energy": 0.01}
+MLS_SHAPES = ("bspline2", "bspline3")  # transfer = "mls" needs a B-spline (its D^-1 is 4/h^2 or 3/h^2)
 
 
 def simulate(args, cells, shape, transfer, scheme, tag):
@@ -69,10 +75,13 @@ def main():
     tg = FAST if args.fast else FULL
     rep = mv.Report("v1_axial_bar", args)
     if args.fast:
-        asserted, info = [(25, s, t, "usl") for s in ("gimp", "bspline2") for t in ("flip", "apic")], []
+        asserted = [(25, s, t, "usl") for s in ("gimp", "bspline2") for t in ("flip", "apic")]
+        asserted += [(25, s, "mls", "usl") for s in MLS_SHAPES]
+        info = []
     else:
         combos = [(s, t, k) for s in ("gimp", "cpdi", "bspline2", "bspline3") for t in ("flip", "apic")
                   for k in ("usl", "musl")]
+        combos += [(s, "mls", k) for s in MLS_SHAPES for k in ("usl", "musl")]  # MLS needs a B-spline
         asserted = [(50,) + c for c in combos]
         info = [(25,) + c for c in combos]
     series = {}
@@ -102,14 +111,16 @@ def main():
             print(f"INFO v1_axial_bar: {name}: v_cm error {m['vcm_error']:.4f}, period {m['period']:.4f} s, "
                   f"energy error {m['energy_error']:.4f}")
     if args.fast:
-        # The direction of refinement, no measured constant: one configuration again at 50 cells.
-        cfg = (50, "bspline2", "flip", "usl")
-        t, v, et = simulate(args, *cfg, tag)
-        m50 = measure(t, v, et)
-        rep.data["50cells_bspline2_flip_usl"] = m50
-        e25 = rep.data["25cells_bspline2_flip_usl"]["vcm_error"]
-        rep.physics("bspline2 FLIP USL: max |v_cm - exact| / 0.063662 falls with refinement, [25, 50 cells]",
-                    [e25, m50["vcm_error"]], "50 cells < 25 cells", m50["vcm_error"] < e25)
+        # The direction of refinement, no measured constant: two configurations again at 50 cells
+        # (FLIP, and MLS, whose force comes from the affine matrix instead of the shape gradients).
+        for transfer in ("flip", "mls"):
+            cfg = (50, "bspline2", transfer, "usl")
+            t, v, et = simulate(args, *cfg, tag)
+            m50 = measure(t, v, et)
+            rep.data[f"50cells_bspline2_{transfer}_usl"] = m50
+            e25 = rep.data[f"25cells_bspline2_{transfer}_usl"]["vcm_error"]
+            rep.physics(f"bspline2 {transfer.upper()} USL: max |v_cm - exact| / 0.063662 falls with refinement, "
+                        "[25, 50 cells]", [e25, m50["vcm_error"]], "50 cells < 25 cells", m50["vcm_error"] < e25)
     # PIC damps: the amplitude of v_cm over the last period and the energy left after 5 periods.
     pic_cells = 25 if args.fast else 50
     t_pic, v_pic, e_pic = simulate(args, pic_cells, "bspline2", "pic", "usl", tag)
@@ -123,6 +134,7 @@ def main():
     fig, ax = plt.subplots(3, 1, figsize=(9, 10), sharex=True)
     main_cfg = asserted[0] if args.fast else (50, "bspline2", "flip", "usl")
     shown = [main_cfg, (main_cfg[0], "gimp", "apic", "usl")] if not args.fast else asserted[:2]
+    shown.append((main_cfg[0], "bspline2", "mls", "usl"))
     for cfg in shown:
         t, v, et = series[cfg]
         label = "{} cells {} {} {}".format(*cfg)

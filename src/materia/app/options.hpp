@@ -9,7 +9,7 @@ struct RunOptions {
   std::string scene;
   std::string output;                  ///< output directory (default: out/<scene name>)
   std::vector<std::string> overrides;  ///< --set key=value
-  int threads = 0;                     ///< 0: all cores
+  int threads = 0;                     ///< 0: app::choose_threads decides
   long max_steps = -1;                 ///< --steps N; -1: until end_time
   bool quiet = false;
   bool overwrite = false;

@@ -12,6 +12,7 @@
 
 #include "materia/app/console.hpp"
 #include "materia/app/memory.hpp"
+#include "materia/app/threads.hpp"
 #include "materia/app/options.hpp"
 #include "materia/app/run_bounds.hpp"
 #include "materia/app/setup_warnings.hpp"
@@ -153,6 +154,8 @@ int run_loop(const scene::Scene& sc, const RunOptions& o) {
     out.log("warning: " + w);
   };
   const std::size_t np = sim.particles.size();
+  const ThreadChoice threads = choose_threads(o.threads, np);
+  omp_set_num_threads(threads.threads);
   {
     std::ostringstream s;
     s << "materia " << version() << ": " << sc.path << " (" << D << "D, " << np << " particles, "
@@ -161,6 +164,8 @@ int run_loop(const scene::Scene& sc, const RunOptions& o) {
       << (omp_get_max_threads() == 1 ? " thread) -> " : " threads) -> ") << o.output;
     say(s.str());
     out.log("command: " + o.command_line);
+    out.log("threads: " + std::to_string(threads.threads) + " (" + threads.why + "); OpenMP wait policy " +
+            wait_policy());
     auto names = [](const std::vector<std::string>& v) {
       std::string list;
       for (std::size_t k = 0; k < v.size() && k < 5; ++k) list += (k ? ", " : "") + v[k];
@@ -272,7 +277,8 @@ int run_loop(const scene::Scene& sc, const RunOptions& o) {
     j << "{\n  \"version\": \"" << version() << "\",\n  \"git_commit\": \"" << git_commit()
       << "\",\n  \"build_type\": \"" << build_type() << "\",\n  \"compiler_flags\": \"" << compiler_flags()
       << "\",\n  \"precision\": \"" << precision_name << "\",\n"
-      << "  \"threads\": " << omp_get_max_threads() << ",\n  \"status\": \"" << status << "\",\n"
+      << "  \"threads\": " << omp_get_max_threads() << ",\n  \"threads_chosen_by\": \"" << json_escape(threads.why)
+      << "\",\n  \"wait_policy\": \"" << json_escape(wait_policy()) << "\",\n  \"status\": \"" << status << "\",\n"
       << "  \"command\": \"" << json_escape(o.command_line) << "\",\n";
     if (!error.empty()) j << "  \"error\": \"" << json_escape(error) << "\",\n";
     j << "  \"warnings\": [";
