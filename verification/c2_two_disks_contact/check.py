@@ -7,9 +7,10 @@ Asserted for the primary variant, USF + FLIP (flip_ratio = 1) with detection "no
 KE0 = 2.5133 J/m (seeded area); total momentum <= 1e-10 of one disk's; max |E/KE0 - 1| <= 0.03 to
 t = 3.5 s with E = kinetic + strain (NOT the total_energy column: its dissipated_energy counts the
 nodal kinetic energy the contact corrections remove, see README.md); rebound and separation
-(gap > 2 h at 3.5 s); no sticking: the contact force is never attractive, contact is released, and
+(gap > 2 h at 3.5 s); no sticking: contact is released, and
 against the single-field run of the same scene (contact.fields = "single", i.e. V7) the rebound
-is not later and not slower. Other schemes, transfers and "distance" detection are run and printed
+is not later and not slower (the largest attractive force is an info line: the law cannot produce one,
+so it would test nothing). Other schemes, transfers and "distance" detection are run and printed
 (INFO, not asserted). Full: h = 0.01 m (and the primary at 0.02 m, INFO). Fast: h = 0.02 m, the same
 targets (all physics), and: no tangential force in the frictionless contact, momentum conserved to
 round-off by every variant.
@@ -37,6 +38,7 @@ ATTRACT_TOL = 1e-6     # largest attractive contact force allowed, relative to t
 FREE_TOL = 0.04        # s (two frames): rebound completed no later than with one field
 SPEED_TOL = 0.98       # rebound speed at least 98 % of the single-field run's
 FREE_BAND = 0.002      # |v - v_end| <= 0.002 V0 from t_free on: the rebound is complete
+IMPULSE_TOL = 1e-6     # contact.csv impulse on disk 1 against its momentum change (an identity: round-off)
 RELEASE_AFTER = 3.0    # s: no contact node after this time
 
 FLIP = ["simulation.transfer=flip", "simulation.flip_ratio=1.0"]
@@ -118,6 +120,12 @@ def analyse(out, history=False):
         imp = -fa * np.diff(t, prepend=0.0)
         r["impulse_total"] = imp.sum()                  # N s/m on disk 1 along -(1,1)/sqrt2
         r["impulse_before_touch_fraction"] = imp[t <= T_CONTACT].sum() / imp.sum()
+        # Disk 1's momentum change along -(1,1)/sqrt2 from its velocities at t = 0 and at the end: what the
+        # contact.csv impulse must add up to (every contact pass that changes the particles' momentum recorded).
+        p0, f0 = mv.frame_at(out, 0.0)
+        m1 = f["mass"][b == 0].sum()
+        r["disk1_momentum_change"] = m1 * (disk1_velocity(p0, f0) - r["disk1_velocity_end"])
+        r["impulse_over_momentum_change"] = r["impulse_total"] / r["disk1_momentum_change"]
         r["contact_series"] = (t, fa, n)
     if history:
         fr = mv.frames(out)
@@ -164,9 +172,12 @@ def main():
                 "< 0", r["disk1_velocity_end"] < 0)
     rep.physics("disks separate: smallest particle gap at t = 3.5 s (m)", r["gap_end"], f"> 2 h = {2 * h}",
                 r["gap_end"] > 2 * h)
-    rep.physics("no sticking: largest attractive contact force on disk 1 / peak push",
-                r["attraction_max"] / r["push_peak"], f"<= {ATTRACT_TOL:g}",
-                r["attraction_max"] <= ATTRACT_TOL * r["push_peak"])
+    # Info, not a check: the contact law only removes approaching normal velocity (Bardenhagen et al. 2000), so
+    # a force that pulls the disks together cannot come out of it; the lines below that can fail are the release
+    # (no contact node late in the run) and the rebound against the single-field run.
+    rep.info("largest attractive contact force on disk 1 / peak push", r["attraction_max"] / r["push_peak"],
+             f"<= {ATTRACT_TOL:g}", r["attraction_max"] <= ATTRACT_TOL * r["push_peak"],
+             why="holds by construction (the law can only remove approaching velocity); shown, not asserted")
     rep.physics("no sticking: last contact node (s)", r["contact_last"], f"< {RELEASE_AFTER} (released)",
                 r["contact_last"] is not None and r["contact_last"] < RELEASE_AFTER)
     rep.physics("no sticking: rebound complete (disk 1 velocity within 0.2 % of V0 of its final value) at t (s)",
@@ -181,6 +192,13 @@ def main():
         p_max = res[worst]["momentum_max"]
         rep.physics(f"every contact variant ({len(names)} runs): max |total momentum| (kg m/s per m; largest: {worst})",
                     p_max, f"<= {P_TOL_REL:g} x {P_DISK:.3f}", p_max <= P_TOL_REL * P_DISK)
+    # contact.csv against the velocities: the impulse it books on disk 1 is disk 1's momentum change, for every
+    # scheme and transfer (issue 22: USF's start-of-step pass was not booked, USF + APIC gave 0.885 of it).
+    names = [PRIMARY[0]] + [n for n, _ in INFO]
+    worst = max(names, key=lambda n: abs(res[n]["impulse_over_momentum_change"] - 1))
+    dev = abs(res[worst]["impulse_over_momentum_change"] - 1)
+    rep.physics(f"every contact variant ({len(names)} runs): contact.csv impulse on disk 1 / its momentum change, "
+                f"largest |ratio - 1| ({worst})", dev, f"<= {IMPULSE_TOL:g}", dev <= IMPULSE_TOL)
     print(f"INFO {CASE}: single field (V7, USF+FLIP): max |E/KE0 - 1| = {s['energy_dev_max']:.4f}, "
           f"rebound {s['disk1_velocity_end']:.4f} m/s, complete at {s['t_free']:.2f} s, KE first drops at "
           f"{s['first_interaction_time']:.2f} s; contact: {r['disk1_velocity_end']:.4f} m/s, {r['t_free']:.2f} s, "

@@ -58,6 +58,9 @@ DROP20_END = 0.02           # s: contact from about 2 ms to 13 ms
 DOME20_CENTER = [0.42, 0.47, 0.465]  # ball bottom about 0.04 m above the dome (see dome())
 # Fast-mode regression bounds (tier "regression"; measured - 0.03; h = 0.02, see README.md): not physics targets.
 FAST_EMECH_END_MIN = {"throw_mu0.3": 0.73, "throw_mu0": 0.69, "pthrow_mu0.3": 0.64, "pthrow_mu0": 0.72}
+# Fast-mode regression bounds on the grid collider's leak (particles found inside before the push-out, 'pushed'),
+# 1.5 x the counts measured on 25 Dec 2026 (200 for the two throws, 151 for the two every-step runs).
+FAST_LEAK_MAX = (300, 230)
 EMECH_RISE_MAX = 0.01       # E_mech above its running minimum / E0: no energy created after a loss either
 PUSH_GROUPS = [("5 m/s throws, frames every 2 ms", ("throw_mu0.3", "throw_mu0")),
                ("5 m/s, a frame every step", ("steps_mu0.3", "steps_mu0")),
@@ -397,6 +400,19 @@ def main():
         counts = ", ".join(f"{n} {res[n]['pushed_total']}" for n in names)
         rep.info(f"{label}: particles put back on the surface (contact.csv 'pushed', total of {counts})", total,
                  why="the backstop's work, shown: 0 would mean the collider no longer lets particles through")
+    # The leak check of the contact itself (issue 22): 'pushed' counts the particles found inside the surface at
+    # each step *before* the push-out puts them back, so unlike "no frame with a particle inside" it tests the
+    # contact law, not the backstop. The penalty springs alone must hold the 5 m/s throws (measured 0 and 0, fast);
+    # the grid collider's leak is bounded by its measured counts (fast: 200 and 151, regression).
+    for name in ("pthrow_mu0.3", "pthrow_mu0"):
+        rep.physics(f"{name}: particles found inside the bowl before the push-out, all steps (the springs leak)",
+                    res[name]["pushed_total"], "0", res[name]["pushed_total"] == 0)
+    if args.fast:
+        for label, names, bound in (("grid collider, 5 m/s throws", ("throw_mu0.3", "throw_mu0"), FAST_LEAK_MAX[0]),
+                                    ("grid collider, 5 m/s every step", ("steps_mu0.3", "steps_mu0"), FAST_LEAK_MAX[1])):
+            total = sum(res[n]["pushed_total"] for n in names)
+            rep.regression(f"{label}: particles found inside before the push-out (leak), total of {', '.join(names)}",
+                           total, f"<= {bound}", total <= bound)
     for name, r in res.items():
         rep.physics(f"{name}: max E_mech / E0 - 1 (E_mech = kinetic + strain - external_work)", r["emech_max_rel"],
                     f"<= {ENERGY_GROWTH_MAX}", r["emech_max_rel"] <= ENERGY_GROWTH_MAX)

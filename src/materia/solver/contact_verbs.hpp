@@ -51,30 +51,59 @@ void note_rigid_overlap(Simulation<D>& sim, const contact::ContactResult<D>& res
   sim.warnings.push_back(m.str());
 }
 
-/// The contact pass on `velocity`. With `record` (the end-of-step velocities): the contact forces
-/// go into the contact log, the energy removed into contact_loss, the work of prescribed rigid
-/// bodies into external_work, and the reactions onto the free rigid bodies.
+/// Which contact pass: MUSL's on the remapped velocities that give only the strain rate (applied,
+/// not recorded); USF's on the mapped velocities at the step's start, which the grid update starts
+/// from; the pass on the updated velocities at the end of every scheme.
+enum class ContactPass { strain_rate_only, start_of_step, end_of_step };
+
+/// The share of a pass's velocity change that reaches the particles' momentum. USF's start-of-step
+/// change is in v_new, which PIC and APIC interpolate; FLIP adds v_new - v to the particle velocity,
+/// where v already holds the change, so only the PIC part of the blend, 1 - flip_ratio, carries it.
 template <int D>
-void contact_pass(Simulation<D>& sim, std::vector<Vec<D>> grid::Grid<D>::*velocity, Real dt, bool record) {
+Real momentum_share(const Simulation<D>& sim, ContactPass pass) {
+  if (pass == ContactPass::strain_rate_only) return 0;
+  if (pass == ContactPass::end_of_step) return 1;
+  return sim.settings.transfer == transfer::Transfer::flip ? Real(1) - sim.settings.flip_ratio : Real(1);
+}
+
+/// The contact pass on `velocity`. The share of its change that reaches the particles' momentum
+/// (momentum_share) is recorded: the contact forces go into the contact log (the contact nodes
+/// counted by the end-of-step pass only), the energy removed into contact_loss, the work of
+/// prescribed rigid bodies into external_work, and the reactions onto the rigid bodies (added to
+/// their force and torque, zeroed by zero_rigid_reactions at the step's start).
+template <int D>
+void contact_pass(Simulation<D>& sim, std::vector<Vec<D>> grid::Grid<D>::*velocity, Real dt, ContactPass pass) {
   const auto res =
       contact::apply_contact<D>(sim.fields, sim.surfaces, sim.contact, velocity, dt, sim.rigid_bodies.size(),
                                 sim.contact.logistic() ? &sim.logistic_fits : nullptr);
-  if (!record) return;
-  if (res.rigid_overlap > 0) note_rigid_overlap(sim, res);
-  sim.contact_loss += res.dissipated;
+  if (res.rigid_overlap > 0 && pass == ContactPass::end_of_step) note_rigid_overlap(sim, res);
+  const Real share = momentum_share(sim, pass);
+  if (share == 0) return;
+  sim.contact_loss += share * res.dissipated;
   auto& log = sim.contact_log.impulse;
   log.resize(res.pair.size());
   for (std::size_t k = 0; k < res.pair.size(); ++k) {
-    log[k].normal += dt * res.pair[k].normal;
-    log[k].tangential += dt * res.pair[k].tangential;
-    log[k].nodes += res.pair[k].nodes;
+    log[k].normal += share * dt * res.pair[k].normal;
+    log[k].tangential += share * dt * res.pair[k].tangential;
+    if (pass == ContactPass::end_of_step) log[k].nodes += res.pair[k].nodes;
   }
   for (std::size_t r = 0; r < sim.rigid_bodies.size(); ++r) {
     auto& rb = sim.rigid_bodies[r];
-    rb.force = res.rigid_force[r];
+    const Vec<D> force = share * res.rigid_force[r];
+    rb.force += force;
     // Torque about the centre: sum (x_i - c) x f_i = sum x_i x f_i - c x sum f_i.
-    rb.torque = res.rigid_torque[r] - contact::cross(contact::as_axial(rb.centre), contact::as_axial(rb.force));
-    if (!rb.free) sim.external_work += res.rigid_work[r];
+    rb.torque += share * res.rigid_torque[r] - contact::cross(contact::as_axial(rb.centre), contact::as_axial(force));
+    if (!rb.free) sim.external_work += share * res.rigid_work[r];
+  }
+}
+
+/// The contact reactions on the rigid bodies start each step at zero (contact_pass adds each
+/// recorded pass's).
+template <int D>
+void zero_rigid_reactions(Simulation<D>& sim) {
+  for (auto& rb : sim.rigid_bodies) {
+    rb.force = Vec<D>{};
+    rb.torque = decltype(rb.torque){};
   }
 }
 

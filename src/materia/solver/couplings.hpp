@@ -14,7 +14,7 @@ namespace materia::solver {
 ///   after_p2g            the deposits are on the grid (penalty and contact-wall springs, contact surfaces)
 ///   splits_grid_solve    whether anything acts between the grid velocities and their update
 ///   on_grid_velocity     the rigid fields' velocities at t (every scheme, after v_i = p_i / m_i)
-///   on_strain_rate_velocity  contact on the velocities that give the strain rate (USF, MUSL)
+///   on_strain_rate_velocity  contact on the velocities that give the strain rate (USF, recorded; MUSL)
 ///   after_grid_update    rigid velocities at t + dt, contact on v^new (recorded), mesh obstacles,
 ///                        contact-wall friction
 ///   end_of_step          the rigid bodies moved, mesh push-out, penalty contacts found again
@@ -32,6 +32,7 @@ class Couplings {
     if (walls_) timed(sim, Kernel::contact, [&] { contact_wall_forces<D, S>(sim, c); });
     if (contact_)
       timed(sim, Kernel::contact, [&] {
+        zero_rigid_reactions(sim);
         sim.surfaces.resize(sim.fields.size());
         for (std::size_t k = 0; k < sim.fields.size(); ++k)
           contact::deposit_surface<D, S>(sim.particles, sim.fields[k], sim.contact.normal, sim.contact.compression,
@@ -48,8 +49,15 @@ class Couplings {
   }
 
   /// Bardenhagen et al. (2000): contact on the mapped velocities too, which give the strain rate.
-  void on_strain_rate_velocity(Simulation<D>& sim, const StepContext<D>& c) const {
-    if (contact_) timed(sim, Kernel::contact, [&] { contact_pass(sim, &grid::Grid<D>::velocity, c.dt, false); });
+  /// In USF (`starts_update`) the grid update starts from these velocities, so the pass changes
+  /// the particles' momentum (recorded by its share, contact_verbs.hpp); in MUSL it acts on the
+  /// remapped velocities only.
+  void on_strain_rate_velocity(Simulation<D>& sim, const StepContext<D>& c, bool starts_update) const {
+    if (contact_)
+      timed(sim, Kernel::contact, [&] {
+        contact_pass(sim, &grid::Grid<D>::velocity, c.dt,
+                     starts_update ? ContactPass::start_of_step : ContactPass::strain_rate_only);
+      });
   }
 
   void after_grid_update(Simulation<D>& sim, const StepContext<D>& c) const {
@@ -61,7 +69,7 @@ class Couplings {
           if (!rb.free) rb.velocity = rb.velocity_at(sim.time + c.dt);
         set_rigid_velocities(sim, &grid::Grid<D>::velocity_new);
       });
-      timed(sim, Kernel::contact, [&] { contact_pass(sim, &grid::Grid<D>::velocity_new, c.dt, true); });
+      timed(sim, Kernel::contact, [&] { contact_pass(sim, &grid::Grid<D>::velocity_new, c.dt, ContactPass::end_of_step); });
       timed(sim, Kernel::grid, [&] {
         each_deformable(sim, [&](auto& f) { boundary::apply_walls(c.walls_new, f.grid, f.grid.velocity_new); });
       });

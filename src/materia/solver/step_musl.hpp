@@ -15,7 +15,7 @@ void step_musl(Simulation<D>& sim, Real dt) {
   remap_momentum<D, S>(sim, c);
   halo::sum_partials_into_owners(sim);  // (the remap's partials)
   couple.on_grid_velocity(sim);
-  couple.on_strain_rate_velocity(sim, c);
+  couple.on_strain_rate_velocity(sim, c, false);
   halo::copy_velocities_to_ghosts(sim);
   g2p_velocity_gradient<D, S>(sim, c, Advect::position);
   update_stress(sim, c);

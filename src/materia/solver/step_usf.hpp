@@ -18,7 +18,7 @@ void step_usf(Simulation<D>& sim, Real dt) {
   couple.after_p2g(sim, c);
   grid_velocities_from_momentum(sim, c);
   couple.on_grid_velocity(sim);
-  couple.on_strain_rate_velocity(sim, c);
+  couple.on_strain_rate_velocity(sim, c, true);
   halo::copy_velocities_to_ghosts(sim);
   g2p_velocity_gradient<D, S>(sim, c, Advect::none);
   update_stress(sim, c);
