@@ -21,6 +21,10 @@ foreach(case ${MATERIA_CLI_CASES})
   endif()
 endforeach()
 
+# The documented samples (README.md's --version and check samples, example 01's "Try") against the binary.
+add_test(NAME doc_samples COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/doc_samples_test.py $<TARGET_FILE:materia>)
+set_tests_properties(doc_samples PROPERTIES LABELS integration TIMEOUT 300 ENVIRONMENT ${MATERIA_TEST_ENV})
+
 # Particle output opened with a real VTK reader (python3-vtk9).
 add_test(NAME vtk_output COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/vtk_output_test.py $<TARGET_FILE:materia>)
 set_tests_properties(vtk_output PROPERTIES LABELS integration TIMEOUT 300 ENVIRONMENT ${MATERIA_TEST_ENV})
