@@ -340,6 +340,19 @@ TEST_F(SceneLoad, OverrideOfUnknownMaterialNameSuggestsTheClosest) {
   EXPECT_NE(msg.find("did you mean 'steel'"), std::string::npos) << msg;
 }
 
+TEST_F(SceneLoad, OverrideReachesANameWithDots) {
+  // Issue 27: a body named "block.left" is reached by body.block.left.KEY (the longest name wins).
+  const std::string t = edit(minimal_scene, "name = \"block\"", "name = \"block.left\"");
+  const auto s = load(t, {"body.block.left.velocity=[0,-2]"});
+  ASSERT_EQ(s.bodies[0].velocity.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.bodies[0].velocity[1].eval({}), -2.0);
+  const std::string msg = error_of(t, {"body.block.right.velocity=[0,-2]"});
+  EXPECT_NE(msg.find("no body named 'block'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("block.left"), std::string::npos) << msg;  // the names there are
+  const std::string key = error_of(t, {"body.block.left=3"});
+  EXPECT_NE(key.find("give a key inside body.block.left"), std::string::npos) << key;
+}
+
 TEST_F(SceneLoad, MalformedOverrideIsRejected) {
   const std::string msg = error_of(minimal_scene, {"simulation.end_time"});
   EXPECT_NE(msg.find("key=value"), std::string::npos) << msg;

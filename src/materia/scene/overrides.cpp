@@ -45,19 +45,38 @@ void apply_override(toml::table& root, const std::string& assignment) {
       n = t->get(path[k]);
     }
     if (auto* arr = n->as_array()) {
-      // An array of tables is addressed by the `name` of its element.
-      const std::string& name = path[k + 1];
-      toml::table* found = nullptr;
-      std::vector<std::string> names;
+      // An array of tables is addressed by the `name` of its element. A name may hold dots
+      // (body.left.arm.velocity for the body "left.arm"): the longest run of segments that names
+      // an element wins, and at least one segment must remain for the key.
+      std::vector<std::pair<std::string, toml::table*>> elements;
       for (auto& e : *arr)
-        if (auto* et = e.as_table()) {
-          const std::string nm = et->get("name") ? et->get("name")->value_or(std::string{}) : std::string{};
-          names.push_back(nm);
-          if (nm == name) found = et;
-        }
-      if (!found) throw InputError(bad + "no " + path[k] + " named '" + name + "'" + suggestion(name, names));
-      ++k;
-      if (k + 1 >= path.size()) throw InputError(bad + "give a key inside " + path[k - 1] + "." + name);
+        if (auto* et = e.as_table())
+          elements.emplace_back(et->get("name") ? et->get("name")->value_or(std::string{}) : std::string{}, et);
+      toml::table* found = nullptr;
+      std::string name;
+      std::size_t last = k + 1;
+      for (std::size_t j = path.size() - 1; j-- > k + 1 && !found;) {
+        std::string candidate = path[k + 1];
+        for (std::size_t q = k + 2; q <= j; ++q) candidate += "." + path[q];
+        for (auto& [nm, et] : elements)
+          if (nm == candidate) {
+            found = et;
+            name = candidate;
+            last = j;
+          }
+      }
+      if (!found) {
+        std::vector<std::string> names;
+        for (auto& el : elements) names.push_back(el.first);
+        const std::string& first = path[k + 1];
+        std::string all = first;  // the whole rest of the path: a name without a key
+        for (std::size_t q = k + 2; q < path.size(); ++q) all += "." + path[q];
+        bool names_one = k + 2 >= path.size();
+        for (auto& el : elements) names_one = names_one || el.first == all;
+        if (names_one) throw InputError(bad + "give a key inside " + path[k] + "." + all);
+        throw InputError(bad + "no " + path[k] + " named '" + first + "'" + suggestion(first, names));
+      }
+      k = last;
       t = found;
       continue;
     }
