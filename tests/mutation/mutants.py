@@ -184,7 +184,9 @@ def build(args):
 def details(output, limit=4):
     """The lines of a failing test's output that say what failed."""
     lines = output.splitlines()
-    picked = [l.strip() for l in lines if l.startswith("FAIL [")]  # verification checks
+    # verification checks ("FAIL [tier] ..."), cli_test and vtk_output ("FAIL name ..."), the fields of
+    # reference_path beyond their bound ("... FAIL  (max |ref| ...)")
+    picked = [l.strip() for l in lines if l.startswith("FAIL") or "  FAIL  (" in l]
     if not picked:  # googletest: the line after "Failure", or the assertion's text
         for i, l in enumerate(lines):
             if l.rstrip().endswith("Failure") and i + 1 < len(lines):
@@ -248,7 +250,7 @@ def main():
     unknown = [n for n in only if n not in NAMES and n != "baseline"]
     if unknown:
         ap.error(f"unknown mutant(s) {', '.join(unknown)}; known: {', '.join(NAMES)}")
-    mutants = [m for m in MUTANTS if not only or m[0] in only]
+    mutants = [m for m in MUTANTS if not only] or [m for n in only for m in MUTANTS if m[0] == n]  # --only's order
     baseline = not args.no_baseline and (not only or "baseline" in only)
 
     wt = os.path.abspath(args.worktree)
@@ -273,6 +275,18 @@ def main():
     commit = git(wt, "rev-parse", "HEAD").stdout.strip()
     log(f"worktree {wt} at {commit[:12]}, build {args.build}")
     results = {"commit": commit, "mutants": [], "baseline": None}
+    earlier = []  # --json FILE of an earlier run on the same commit: its other mutants are kept
+    if args.json and os.path.isfile(args.json):
+        with open(args.json, encoding="utf-8") as f:
+            old = json.load(f)
+        if old.get("commit") == commit:
+            earlier = [e for e in old.get("mutants", []) if e["name"] not in [m[0] for m in mutants]]
+            results["baseline"] = old.get("baseline")
+
+    def save():
+        if args.json:
+            with open(args.json, "w", encoding="utf-8") as f:
+                json.dump({**results, "mutants": earlier + results["mutants"]}, f, indent=1)
     t_start = time.time()
     current = []
 
@@ -284,7 +298,7 @@ def main():
     signal.signal(signal.SIGTERM, on_signal)
     signal.signal(signal.SIGINT, on_signal)
 
-    base_failed = set()
+    base_failed = set(results["baseline"]["failed"]) if results["baseline"] else set()
     if baseline:
         log("baseline: build ...")
         ok, bt, errs = build(args)
@@ -296,7 +310,8 @@ def main():
         log(f"baseline: build {bt:.0f} s, tests {tt:.0f} s: {summ}")
         for t in sorted(failed):
             log(f"  already failing: {t}")
-        results["baseline"] = {"failed": sorted(failed), "tests": total, "build_s": bt, "test_s": tt}
+        results["baseline"] = {"failed": sorted(failed), "tests": total, "build_s": round(bt), "test_s": round(tt)}
+        save()
 
     for name, what, edits in mutants:
         log(f"{name}: {what}")
@@ -319,6 +334,7 @@ def main():
                     for d in caught[t]["details"]:
                         log(f"      {d}")
             results["mutants"].append(entry)
+            save()
         finally:
             restore(wt, current)
             current.clear()
@@ -326,7 +342,7 @@ def main():
     log(f"\ntotal {results['total_s'] / 60:.1f} min on {commit[:12]}")
     log("| mutant | failing tests |\n|---|---|")
     survived = 0
-    for e in results["mutants"]:
+    for e in earlier + results["mutants"]:
         if not e["compiled"]:
             cell = "(did not compile)"
             survived += 1
@@ -336,9 +352,7 @@ def main():
         else:
             cell = ", ".join(sorted(e["failed"]))
         log(f"| {e['name']} | {cell} |")
-    if args.json:
-        with open(args.json, "w", encoding="utf-8") as f:
-            json.dump(results, f, indent=1)
+    save()
     # The build directory holds the last mutant's objects until the next build: rebuild it clean.
     if results["mutants"]:
         log("rebuilding the restored worktree ...")

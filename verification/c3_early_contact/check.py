@@ -42,6 +42,7 @@ I_ELASTIC = 2 * P_BODY                                         # 2 N s/m: moment
 BEFORE_MAX = 0.10        # impulse before touch / total, methods that gate early contact
 NODES_BEFORE_MIN = 0.50  # "nodes" interacts early
 FAST_DISTANCE_BOUND = 0.15  # fast-mode regression bound on "distance" (measured 0.095; target 0.10 in full)
+DEFAULT_SHAPES = ("bspline2", "gimp")  # the default detection, run from the scene without its detection key
 GATED = ("distance", "extrapolated", "penalty", "smoothing", "logistic")
 METHODS = ("nodes",) + GATED
 FAST_ASSERTED = {"extrapolated": ("before", "onset"), "logistic": ("before", "onset"), "distance": ("onset",)}
@@ -99,10 +100,12 @@ def analyse(out):
     on = t[n > 0]
     tg, gap = surface_gaps(out)
     with open(os.path.join(out, "run.json")) as fh:
-        offset = json.load(fh)["scene"]["contact"].get("surface_offset")
+        resolved = json.load(fh)["scene"]["contact"]
+    offset = resolved.get("surface_offset")
     closed = tg[gap <= 0]
     return {
         "surface_offset": offset,  # cells, as resolved by materia (the default when not set)
+        "detection": resolved.get("detection"),
         "peak": peak,
         "t_peak": t[np.argmax(f)],
         "impulse_before": before,
@@ -147,6 +150,17 @@ def main():
         sets = [f"contact.detection={det}"] + (["contact.normal=logistic"] if det == "logistic" else [])
         mv.run(args, SCENE, out, sets=sets)
         res[det] = analyse(out)
+    # The default detection (no `detection` key; docs/scene.md): it must meet the target, with the scene's
+    # bspline2 and with gimp, where "extrapolated" and "distance" do not (issue 22: the default acted early).
+    default_scene = os.path.join(args.results, f"{CASE}{suffix}_default_scene.toml")
+    with open(SCENE) as fh:
+        lines = [l for l in fh if not l.lstrip().startswith("detection")]
+    with open(default_scene, "w") as fh:
+        fh.writelines(lines)
+    for shape in DEFAULT_SHAPES:
+        out = os.path.join(args.results, f"{CASE}{suffix}_default_{shape}")
+        mv.run(args, default_scene, out, sets=[f"simulation.shape={shape}"])
+        res[f"default_{shape}"] = analyse(out)
     if not args.fast:
         for name, sets in SWEEP:
             out = os.path.join(args.results, f"{CASE}_{name}")
@@ -178,6 +192,10 @@ def main():
             rep.regression("distance: impulse before touch / total (fast bound; C3 target 0.10 in full mode)",
                            r["before_fraction"], f"<= {FAST_DISTANCE_BOUND}",
                            r["before_fraction"] <= FAST_DISTANCE_BOUND)
+    for shape in DEFAULT_SHAPES:
+        r = res[f"default_{shape}"]
+        rep.physics(f"the default detection ({r['detection']}), {shape}: impulse before touch / total",
+                    r["before_fraction"], f"<= {BEFORE_MAX}", r["before_fraction"] <= BEFORE_MAX)
     if args.fast:  # Newton's third law and momentum for every method, and the direction of the gate
         ar = max(res[d]["action_reaction_max_over_peak"] for d in METHODS)
         rep.physics(f"every method ({len(METHODS)}): max |F_left + F_right| / peak (action = reaction)", ar,

@@ -79,7 +79,7 @@ int list(const std::string& topic) {
     row("fields", "\"body\" (default), \"material\" or \"single\": what gets its own velocity field");
     row("friction", "Coulomb coefficient of every pair, or \"stick\" [default 0]");
     row("detection",
-        "nodes (default), distance, extrapolated, penalty, smoothing, logistic: when a node is in contact");
+        "logistic (default), nodes, distance, extrapolated, penalty, smoothing: when a node is in contact");
     row("normal", "average (default), mass_gradient, volume_gradient, logistic: the contact normal");
     row("surface_offset", "cells: the cutoff of detection = \"distance\" [default 0.85 bspline2, 1.0 bspline3, 0.8]");
     row("compression", "true: also in contact while the normal traction is compressive [default false]");

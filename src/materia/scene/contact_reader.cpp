@@ -98,7 +98,7 @@ void read_contact(toml::table& root, const std::string& file, Scene& s) {
   };
   c.fields = pick("fields", contact::fields_choices, "body");
   c.normal = pick("normal", contact::normal_choices, "average");
-  c.detection = pick("detection", contact::detection_choices, "nodes");
+  c.detection = pick("detection", contact::detection_choices, "logistic");
   c.friction = read_friction(r, "friction", 0);
   // The extrapolated positions of two touching bodies lie about this far apart (cells): Nairn's 0.8
   // for linear and GIMP shapes at 2 particles per cell; the wider B-spline stencils reach deeper
