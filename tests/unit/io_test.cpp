@@ -300,6 +300,27 @@ TEST(IoVtu, EveryFieldNameAndEmptySet) {
   EXPECT_EQ(child(*child(empty, "UnstructuredGrid"), "Piece")->attributes.at("NumberOfPoints"), "0");
 }
 
+TEST(IoVtu, SizeEstimateMatchesTheWriter) {
+  // materia check's disk estimate (io::vtu_bytes) against the document the writer makes, for every
+  // field and for a few, at 3 and 3000 particles.
+  const auto& all = materia::scene::particle_field_names();
+  const std::set<std::string> every(all.begin(), all.end()), some{"velocity", "J"};
+  materia::particles::ParticleSet<3> big;
+  for (int i = 0; i < 3000; ++i) {
+    Vec<3> x, v;
+    x[0] = 0.1 * i;
+    v[0] = 1.0;
+    big.add(i, 0, 0, 1.0, 1.0, x, v, 0.05 * Mat<3>::identity());
+  }
+  for (const auto* f : {&every, &some}) {
+    const double actual = static_cast<double>(io::particles_vtu(big, *f).size());
+    EXPECT_NEAR(io::vtu_bytes(big, *f) / actual, 1.0, 0.01) << f->size() << " fields";
+  }
+  const auto small = three_particles();
+  const double actual = static_cast<double>(io::particles_vtu(small, every).size());
+  EXPECT_NEAR(io::vtu_bytes(small, every) / actual, 1.0, 0.25);  // XML dominates at 3 particles
+}
+
 // ---- files and the output directory -----------------------------------------------------------
 
 TEST(IoFiles, WriteAtomicallyReplacesWholeFile) {

@@ -68,7 +68,8 @@ int cli_main(int argc, char** argv) {
   run->add_option("scene", ro.scene, "scene file (TOML)")->required();
   run->add_option("-o,--output", ro.output, "output directory [default: out/<scene name>]");
   run->add_option("--set", ro.overrides, "override a scene value: key=value (dotted path)")->take_all();
-  run->add_option("-t,--threads", ro.threads, "threads [default: one per 50000 particles, at most one per core]")->check(CLI::Range(1, 1024));
+  run->add_option("-t,--threads", ro.threads, "threads [default: one per 50000 particles, at most one per core]")
+      ->check(CLI::Range(1, 1024));
   run->add_option("--steps", ro.max_steps, "stop after N steps (writing the final output)")
       ->check(CLI::NonNegativeNumber);
   run->add_flag("-q,--quiet", ro.quiet, "no progress line");

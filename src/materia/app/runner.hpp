@@ -12,10 +12,10 @@
 
 #include "materia/app/console.hpp"
 #include "materia/app/memory.hpp"
-#include "materia/app/threads.hpp"
 #include "materia/app/options.hpp"
 #include "materia/app/run_bounds.hpp"
 #include "materia/app/setup_warnings.hpp"
+#include "materia/app/threads.hpp"
 #include "materia/core/error.hpp"
 #include "materia/io/output_directory.hpp"
 #include "materia/io/vti_writer.hpp"
@@ -374,6 +374,22 @@ int check_dimension(const scene::Scene& sc) {
               mem.grid / 1048576.0, mem.particles / 1048576.0);
   if (mem.obstacles > 0) std::printf(", obstacles %.1f MiB", mem.obstacles / 1048576.0);
   std::printf(")\n");
+  {
+    // Particle files at t = 0, every output.every and at the end (first and last with every = 0);
+    // energy.csv rows of about 300 characters (contact.csv, with contact, has a row per pair).
+    const double end = sc.settings.end_time, every = sc.output.every;
+    double frames = 2;
+    if (every > 0) {
+      const double k = std::floor(end / every * (1 + 1e-12));
+      frames = k + 1 + (end - k * every > 1e-9 * end ? 1 : 0);
+    }
+    const double frame = io::vtu_bytes(sim->particles, sc.output.fields);
+    const double rows = sc.output.energy_every > 0 ? end / sc.output.energy_every + 2 : std::ceil(end / dt) + 1;
+    const double csv = 300 * rows;
+    std::printf("  disk estimate:    %.1f MiB (%.0f particle %s of %.1f MiB; energy.csv %.1f MiB%s)\n",
+                (frames * frame + csv) / 1048576.0, frames, frames == 1 ? "file" : "files", frame / 1048576.0,
+                csv / 1048576.0, sc.output.grid ? "; the grid images add to it" : "");
+  }
   std::fflush(stdout);
   for (const auto& w : warnings) std::fprintf(stderr, "warning: %s\n", printable(w).c_str());
   return 0;

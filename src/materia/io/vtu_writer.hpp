@@ -145,4 +145,25 @@ std::string particles_vtu(const particles::ParticleSet<D>& p, const std::set<std
   return s.str();
 }
 
+/// About how many bytes one particles_vtu file of `p` takes (the base64 of each array as written,
+/// 4 characters per 3 bytes, and the XML around it), for `materia check`'s disk estimate. Held to
+/// the writer's output by tests/unit/io_test.cpp (within 1 %).
+template <int D>
+double vtu_bytes(const particles::ParticleSet<D>& p, const std::set<std::string>& fields) {
+  const double n = static_cast<double>(p.size());
+  double bytes = 600;  // the document's XML
+  auto array = [&](double bytes_per_particle) { bytes += 120 + 4.0 / 3.0 * (8 + n * bytes_per_particle); };
+  array(3 * 8);                  // position
+  array(8), array(8), array(1);  // connectivity, offsets, types
+  const std::pair<const char*, double> fixed[] = {
+      {"id", 8},        {"body", 4},          {"material", 4}, {"mass", 8},
+      {"velocity", 24}, {"displacement", 24}, {"stress", 72},  {"deformation_gradient", 72},
+      {"J", 8},         {"volume", 8},        {"pressure", 8}, {"strain_energy_density", 8}};
+  for (const auto& [name, b] : fixed)
+    if (fields.count(name)) array(b);
+  for (const auto& c : p.columns)
+    if (fields.count(c.name)) array(8.0 * c.components);
+  return bytes;
+}
+
 }  // namespace materia::io

@@ -69,7 +69,8 @@ class Couplings {
           if (!rb.free) rb.velocity = rb.velocity_at(sim.time + c.dt);
         set_rigid_velocities(sim, &grid::Grid<D>::velocity_new);
       });
-      timed(sim, Kernel::contact, [&] { contact_pass(sim, &grid::Grid<D>::velocity_new, c.dt, ContactPass::end_of_step); });
+      timed(sim, Kernel::contact,
+            [&] { contact_pass(sim, &grid::Grid<D>::velocity_new, c.dt, ContactPass::end_of_step); });
       timed(sim, Kernel::grid, [&] {
         each_deformable(sim, [&](auto& f) { boundary::apply_walls(c.walls_new, f.grid, f.grid.velocity_new); });
       });
