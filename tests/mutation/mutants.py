@@ -77,21 +77,22 @@ MUTANTS = [
        "(g.force[i] + g.external_force[i]) + gravity - damping * v;",
        "(g.force[i] + g.external_force[i]) - gravity - damping * v;")]),
     ("ghost_fold",
-     "the wall ghost fold is skipped: mass, momentum and forces that P2G leaves on the ghost layers "
-     "outside a reflecting wall are not folded onto their mirror nodes (every scheme and path)",
-     [("src/materia/boundary/walls.hpp",
-       "  const Real mk = mass[k];\n  if (mk == 0) return;",
-       "  const Real mk = mass[k];\n  if (mk == 0 || true) return;"),
-      ("src/materia/boundary/walls.hpp",
-       "                        std::vector<Vec<D>>& external_force) {\n  for (int b = 0; b < D; ++b) {",
-       "                        std::vector<Vec<D>>& external_force) {\n  if (true) return;\n"
-       "  for (int b = 0; b < D; ++b) {")]),
+     "the step never folds the wall ghost layers: the mass, momentum and forces that P2G leaves on "
+     "the ghost nodes outside a reflecting wall stay there instead of going to their mirror nodes "
+     "(the four fold calls of the step verbs removed: USL fused and unfused, USF, MUSL's remap; the "
+     "fold functions themselves, which walls_test checks, are intact)",
+     [("src/materia/solver/verbs.hpp",
+       "      boundary::fold_ghost_mass_momentum(c.walls, f.grid, f.grid.mass, f.grid.momentum, &f.grid.external_force,\n"
+       "                                         c.gravity);\n", ""),
+      ("src/materia/solver/verbs.hpp",
+       "      boundary::fold_ghost_forces(c.walls, f.grid, f.grid.force, f.grid.external_force);\n", ""),
+      ("src/materia/solver/verbs.hpp", "      boundary::fold_ghosts(c.walls, f.grid, c.gravity);\n", ""),
+      ("src/materia/solver/verbs.hpp",
+       "      boundary::fold_ghost_mass_momentum(c.walls_new, f.grid, f.grid.mass, f.grid.momentum);\n", "")]),
     ("ghost_fold_fused",
-     "the same, only in the fused grid solve of USL (fold_ghosts); USF, MUSL and the reference path "
-     "keep their folds",
-     [("src/materia/boundary/walls.hpp",
-       "    if (depth == 0) return;\n    fold_mass_momentum(",
-       "    if (depth >= 0) return;\n    fold_mass_momentum(")]),
+     "the same, only in USL's fused grid solve (grid_solve_fused, the default path); the unfused "
+     "verbs (a coupling between the two halves, the reference kernels), USF and MUSL keep their folds",
+     [("src/materia/solver/verbs.hpp", "      boundary::fold_ghosts(c.walls, f.grid, c.gravity);\n", "")]),
     ("friction_sign",
      "multi-field contact: the Coulomb tangential correction has the wrong sign (friction pushes "
      "the slip on instead of reducing it)",
