@@ -109,6 +109,13 @@ MUTANTS = [
      [("src/materia/materials/tait_fluid.hpp",
        "(exp_of(-p.gamma * lj) - Real(1));",
        "(exp_of(-(p.gamma - 1) * lj) - Real(1));")]),
+    ("usf_start_pass_unbooked",
+     "USF's start-of-step contact pass is no longer booked (its share of the contact impulse, the "
+     "energy it removes and the rigid bodies' reactions are dropped; the velocities still change): "
+     "the bug issue 22 found, contact.csv's impulse short of the bodies' momentum change",
+     [("src/materia/solver/contact_verbs.hpp",
+       "  if (pass == ContactPass::strain_rate_only) return 0;",
+       "  if (pass != ContactPass::end_of_step) return 0;")]),
     ("cfl_factor",
      "the CFL time step is twice the stated one: dt = 2 cfl h / max(c + |v|)",
      [("src/materia/solver/time_step.hpp",
@@ -192,6 +199,8 @@ def details(output, limit=4):
         for i, l in enumerate(lines):
             if l.rstrip().endswith("Failure") and i + 1 < len(lines):
                 picked.append((l.split("/")[-1].strip() + " " + " ".join(x.strip() for x in lines[i + 1:i + 3])).strip())
+    if not picked:  # a run that failed: materia's message
+        picked = [l.strip() for l in lines if l.lstrip().startswith("error:")][:2]
     if not picked:  # anything else: its last lines that are not blank
         picked = [l.strip() for l in lines if l.strip()][-2:]
     return [p[:300] for p in picked[:limit]]
