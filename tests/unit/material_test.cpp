@@ -44,6 +44,7 @@ Result<D> update(const typename Model::Params& p, const Mat<D>& F, const Mat<D>&
 }
 
 using J2Solid = mm::Solid<mm::eos::Linear, mm::strength::J2>;
+using MGSolid = mm::Solid<mm::eos::MieGruneisen, mm::strength::J2>;
 
 mm::LinearElastic::Params linear_elastic() {
   return {7800.0, 1.15e11, 7.7e10};
@@ -65,6 +66,14 @@ J2Solid::Params j2_solid(mm::strength::J2::Rate rate = mm::strength::J2::Rate::j
   p.density = 7800.0;
   p.eos.bulk_modulus = 1.6e11;
   p.strength = {8.0e10, 4.0e8, 2.0e9, rate};
+  return p;
+}
+
+MGSolid::Params mg_solid() {
+  MGSolid::Params p;
+  p.density = 8930.0;
+  p.eos = {3940.0, 1.489, 2.02, 8930.0};
+  p.strength = {4.6e10, 1.2e8, 1.0e8, mm::strength::J2::Rate::jaumann};
   return p;
 }
 
@@ -94,6 +103,10 @@ template <>
 J2Solid::Params params_of<J2Solid>() {
   return j2_solid();
 }
+template <>
+MGSolid::Params params_of<MGSolid>() {
+  return mg_solid();
+}
 
 /// A stress scale of the model, for relative tolerances (Pa).
 template <class Model>
@@ -104,6 +117,8 @@ Real modulus(const typename Model::Params& p) {
     return p.bulk_modulus;
   else if constexpr (std::is_same_v<Model, J2Solid>)
     return p.eos.bulk_modulus + Real(4) / 3 * p.strength.shear_modulus;
+  else if constexpr (std::is_same_v<Model, MGSolid>)
+    return p.density * p.eos.sound_speed * p.eos.sound_speed + Real(4) / 3 * p.strength.shear_modulus;
   else
     return p.youngs_modulus;
 }

@@ -7,6 +7,7 @@
 
 #include "materia/materials/bar_1d.hpp"
 #include "materia/materials/eos/linear.hpp"
+#include "materia/materials/eos/mie_gruneisen.hpp"
 #include "materia/materials/linear_elastic.hpp"
 #include "materia/materials/neo_hookean.hpp"
 #include "materia/materials/solid.hpp"
@@ -23,7 +24,7 @@ struct TypeList {};
 using WholeModels = TypeList<LinearElastic, NeoHookean, TaitFluid, LinearInF, Hencky1D>;
 /// Parts of a composed solid ([[material]] model = "solid" with [material.eos] and
 /// [material.strength] tables): every equation of state pairs with every strength model.
-using EquationsOfState = TypeList<eos::Linear>;
+using EquationsOfState = TypeList<eos::Linear, eos::MieGruneisen>;
 using StrengthModels = TypeList<strength::J2>;
 // ---------------------------------------------------------------------------------------------
 

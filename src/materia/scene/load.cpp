@@ -316,7 +316,7 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   std::vector<std::string> material_names;
   for (auto& m : *mats) {
     if (!m.is_table()) top.fail("material", "must be an array of tables ([[material]])");
-    s.materials.push_back(parse_material(*m.as_table(), path, s.dimension));
+    s.materials.push_back(parse_material(*m.as_table(), path, s.dimension, s.cell_size));
     const std::string& name = s.materials.back().name;
     if (std::find(material_names.begin(), material_names.end(), name) != material_names.end())
       top.fail_at(&m, "two materials are named '" + name + "'");

@@ -52,6 +52,14 @@ class TableSource final : public mm::ParamSource {
     parts_.emplace_back(key, std::move(src));
     return *parts_.back().second;
   }
+  /// The nested table `key` (viscosity = { ... }) as a source with the given keys and no model.
+  void add_plain_part(const std::string& key, std::vector<std::string> keys) {
+    toml::table* sub = reader().table(key);
+    if (!sub) reader().fail(key, "must be a table");
+    auto src = std::make_unique<TableSource>(*sub, file_, context_ + " " + key);
+    src->expect(std::move(keys));
+    parts_.emplace_back(key, std::move(src));
+  }
   const TableReader& reader() const { return *reader_; }
 
  private:
@@ -135,6 +143,16 @@ const std::vector<ModelInfo>& material_catalog() {
     };
     solid.params.push_back({"eos", "table", choices(names_of(mm::EquationsOfState{})), ""});
     solid.params.push_back({"strength", "table", choices(names_of(mm::StrengthModels{})), ""});
+    using AnySolid = mm::Solid<mm::eos::Linear, mm::strength::J2>;
+    std::string visc = "artificial bulk viscosity (optional; off without it): {";
+    for (const auto& p : AnySolid::viscosity_params) visc += " " + std::string(p.key) + ",";
+    visc.back() = ' ';
+    visc += "}: ";
+    for (const auto& p : AnySolid::viscosity_params)
+      visc += std::string(p.key) + " = " +
+              (p.shown_default.empty() ? number(p.fallback) : std::string(p.shown_default)) +
+              (&p == &AnySolid::viscosity_params[std::size(AnySolid::viscosity_params) - 1] ? "" : "; ");
+    solid.params.push_back({"viscosity", "table", visc, ""});
     c.push_back(solid);
     mm::for_each_type(mm::EquationsOfState{}, [&](auto t) { c.push_back(info_of<typename decltype(t)::type>("eos")); });
     mm::for_each_type(mm::StrengthModels{},
@@ -144,12 +162,12 @@ const std::vector<ModelInfo>& material_catalog() {
   return catalog;
 }
 
-materials::Material parse_material(toml::table& t, const std::string& file, int dim) {
+materials::Material parse_material(toml::table& t, const std::string& file, int dim, Real cell_size) {
   std::vector<std::string> models = names_of(mm::WholeModels{});
   models.push_back("solid");
   // Every key any model takes, so that the name and model can be read before the model is known.
   std::vector<std::string> any = union_of_keys(mm::WholeModels{});
-  for (const char* k : {"name", "density", "eos", "strength"})
+  for (const char* k : {"name", "density", "eos", "strength", "viscosity"})
     if (std::find(any.begin(), any.end(), k) == any.end()) any.emplace_back(k);
   TableReader pre(t, file, "[[material]]", any);
   materials::Material m;
@@ -160,7 +178,7 @@ materials::Material parse_material(toml::table& t, const std::string& file, int 
   TableSource src(t, file, context + " (model " + model + ")");
   bool found = false;
   if (model == "solid") {
-    src.expect({"name", "model", "density", "eos", "strength"});
+    src.expect({"name", "model", "density", "eos", "strength", "viscosity"});
     std::string eos, strength;
     TableSource& eos_src = src.add_part("eos", names_of(mm::EquationsOfState{}), eos);
     TableSource& strength_src = src.add_part("strength", names_of(mm::StrengthModels{}), strength);
@@ -170,7 +188,14 @@ materials::Material parse_material(toml::table& t, const std::string& file, int 
       found = true;
       eos_src.expect(keys_of<typename S::Eos>());
       strength_src.expect(keys_of<typename S::Strength>());
-      m.params = mm::read_params<S>(src);
+      if (src.has("viscosity")) {
+        std::vector<std::string> keys;
+        for (const auto& p : S::viscosity_params) keys.emplace_back(p.key);
+        src.add_plain_part("viscosity", keys);
+      }
+      auto params = mm::read_params<S>(src);
+      params.viscosity.length = cell_size;  // h of q: the grid's cell size
+      m.params = params;
     });
   } else {
     mm::for_each_type(mm::WholeModels{}, [&](auto ty) {

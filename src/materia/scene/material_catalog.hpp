@@ -25,8 +25,9 @@ struct ModelInfo {
 /// materials` prints them.
 const std::vector<ModelInfo>& material_catalog();
 
-/// Parse one [[material]] table for a scene of dimension dim.
-materials::Material parse_material(toml::table& t, const std::string& file, int dim);
+/// Parse one [[material]] table for a scene of dimension dim whose grid has cells of cell_size (m;
+/// the length of the artificial viscosity, which acts only where it is > 0).
+materials::Material parse_material(toml::table& t, const std::string& file, int dim, Real cell_size = 0);
 
 /// The history fields of the given materials' models, each name once (the particle columns of a run).
 std::vector<materials::StateField> state_fields_of(const std::vector<materials::Material>& materials);

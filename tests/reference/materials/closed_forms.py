@@ -269,7 +269,70 @@ def elastic_files():
               material, dim, dt, [(diag_L(r, dim), n)], [c], 1e-10, scale)
 
 
+# ---- Mie-Grueneisen EOS with J2 in uniaxial strain: the isentrope dE/dJ = -p(J, E) --------------
+def mg_cold(J, rho0, c0, s, g0):
+    """A(J) = p(J, E = 0): p_H (1 - Gamma0 eta / 2) in compression, rho0 c0^2 eta in tension."""
+    eta = 1.0 - J
+    if eta <= 0:
+        return rho0 * c0 * c0 * eta
+    return rho0 * c0 * c0 * eta / (1 - s * eta) ** 2 * (1 - 0.5 * g0 * eta)
+
+
+def mg_energy_along(Js, rho0, c0, s, g0, sub=8):
+    """E (J/m^3 of V0) at each J of the path: dE/dJ = -(A(J) + Gamma0 E), E(1) = 0, by RK4 with
+    `sub` substeps between successive J (no viscosity: only the pdV work enters E)."""
+    E, out = 0.0, [0.0]
+    f = lambda J, E: -(mg_cold(J, rho0, c0, s, g0) + g0 * E)  # noqa: E731
+    for a, b in zip(Js[:-1], Js[1:]):
+        h = (b - a) / sub
+        J = a
+        for _ in range(sub):
+            k1 = f(J, E)
+            k2 = f(J + h / 2, E + h / 2 * k1)
+            k3 = f(J + h / 2, E + h / 2 * k2)
+            k4 = f(J + h, E + h * k3)
+            E += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+            J += h
+        out.append(E)
+    return out
+
+
+def mg_files():
+    rho0, c0, s, g0 = 8930.0, 3940.0, 1.489, 2.02   # copper (Steinberg; Uintah's annealed Cu set)
+    G, sy = 46e9, 120e6
+    dt, r = 1e-7, 1000.0  # 1/s: 1e-4 volume strain per step
+    segs = [(-r, 2000), (r, 1500)]  # compress to J = 0.819 (p ~ 36 GPa), unload to J = 0.951
+    path = uniaxial_path(segs, dt)
+    Js = [F for F, _ in path]
+    Es = mg_energy_along(Js, rho0, c0, s, g0)
+    qs = j2_uniaxial([e for _, e in path], G, sy, 0.0)
+    material = {
+        "name": '"copper"',
+        "model": '"solid"',
+        "density": fmt(rho0),
+        "eos": '{ model = "mie_gruneisen", sound_speed = %s, slope = %s, gamma0 = %s }' % (fmt(c0), fmt(s), fmt(g0)),
+        "strength": '{ model = "j2", shear_modulus = %s, yield_stress = %s }' % (fmt(G), fmt(sy)),
+    }
+    for dim in (1, 3):
+        checks = []
+        for step in (1, 10, 200, 1000, 2000, 2500, 3000, 3500):
+            J, E = Js[step], Es[step]
+            q, ep = qs[step]
+            p = mg_cold(J, rho0, c0, s, g0) + g0 * E
+            stored = E + J * (q * q / (6 * G))
+            checks.append({"step": step, "stress": matrix(dim, 2 * q / 3 - p, -q / 3 - p), "strain_energy": stored,
+                           "plastic_strain": ep})
+        write(f"mie_gruneisen_j2_uniaxial_{dim}d.toml",
+              f"""The Mie-Gruneisen EOS (copper: c0 = {c0} m/s, s = {s}, Gamma0 = {g0}) with elastic-perfectly
+plastic J2 in uniaxial strain along x ({dim}D): compression to J = 0.819, then unloading to 0.951.
+Closed form: p = A(J) + Gamma0 E, A = rho0 c0^2 eta (1 - Gamma0 eta/2) / (1 - s eta)^2 (eta = 1 - J),
+E along the isentrope dE/dJ = -p (RK4, 8 substeps between the path's J: the code's trapezoidal
+update differs by O(dJ^2)); s from the J2 closed form; stored energy E + J q^2 / (6 G).""",
+              material, dim, dt, [(diag_L(-r, dim), 2000), (diag_L(r, dim), 1500)], checks, 1e-7, 1e10)
+
+
 if __name__ == "__main__":
+    mg_files()
     j2_files()
     shear_files()
     elastic_files()
