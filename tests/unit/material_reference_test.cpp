@@ -16,6 +16,7 @@
 
 #include <toml++/toml.h>
 
+#include "materia/materials/initial_state.hpp"
 #include "materia/materials/kinematics.hpp"
 #include "materia/materials/update_stress.hpp"
 #include "materia/scene/material_catalog.hpp"
@@ -110,6 +111,7 @@ std::vector<Mat<D>> run(const Reference& r) {
   p.add(0, 0, 0, 1.0, 1.0, Vec<D>{}, Vec<D>{}, Mat<D>::identity());
   for (const auto& f : materia::scene::state_fields_of({r.material})) p.add_column(f.name, f.components);
   const std::size_t index[1] = {0};
+  mm::set_initial_state(r.material, p, index, 1);
   std::vector<Mat<D>> at_checks;
   long step = 0;
   std::size_t next = 0;

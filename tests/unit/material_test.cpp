@@ -45,6 +45,8 @@ Result<D> update(const typename Model::Params& p, const Mat<D>& F, const Mat<D>&
 
 using J2Solid = mm::Solid<mm::eos::Linear, mm::strength::J2>;
 using MGSolid = mm::Solid<mm::eos::MieGruneisen, mm::strength::J2>;
+using JCSolid = mm::Solid<mm::eos::Linear, mm::strength::JohnsonCook>;
+using MGJCSolid = mm::Solid<mm::eos::MieGruneisen, mm::strength::JohnsonCook>;
 
 mm::LinearElastic::Params linear_elastic() {
   return {7800.0, 1.15e11, 7.7e10};
@@ -74,6 +76,28 @@ MGSolid::Params mg_solid() {
   p.density = 8930.0;
   p.eos = {3940.0, 1.489, 2.02, 8930.0};
   p.strength = {4.6e10, 1.2e8, 1.0e8, mm::strength::J2::Rate::jaumann};
+  return p;
+}
+
+// OFHC copper (Johnson & Cook 1985): A 90 MPa, B 292 MPa, n 0.31, C 0.025, m 1.09, T_m 1356 K.
+mm::strength::JohnsonCook::Params jc_copper() {
+  mm::strength::JohnsonCook::Params p;
+  p.shear_modulus = 4.6e10, p.a = 9.0e7, p.b = 2.92e8, p.n = 0.31, p.c = 0.025, p.m = 1.09;
+  p.melt_temperature = 1356, p.initial_temperature = 298, p.specific_heat = 383, p.density = 8960;
+  return p;
+}
+JCSolid::Params jc_solid() {
+  JCSolid::Params p;
+  p.density = 8960.0;
+  p.eos.bulk_modulus = 1.3e11;
+  p.strength = jc_copper();
+  return p;
+}
+MGJCSolid::Params mg_jc_solid() {
+  MGJCSolid::Params p;
+  p.density = 8960.0;
+  p.eos = {3940.0, 1.489, 2.02, 8960.0};
+  p.strength = jc_copper();
   return p;
 }
 
@@ -107,6 +131,14 @@ template <>
 MGSolid::Params params_of<MGSolid>() {
   return mg_solid();
 }
+template <>
+JCSolid::Params params_of<JCSolid>() {
+  return jc_solid();
+}
+template <>
+MGJCSolid::Params params_of<MGJCSolid>() {
+  return mg_jc_solid();
+}
 
 /// A stress scale of the model, for relative tolerances (Pa).
 template <class Model>
@@ -117,8 +149,10 @@ Real modulus(const typename Model::Params& p) {
     return p.bulk_modulus;
   else if constexpr (std::is_same_v<Model, J2Solid>)
     return p.eos.bulk_modulus + Real(4) / 3 * p.strength.shear_modulus;
-  else if constexpr (std::is_same_v<Model, MGSolid>)
+  else if constexpr (std::is_same_v<Model, MGSolid> || std::is_same_v<Model, MGJCSolid>)
     return p.density * p.eos.sound_speed * p.eos.sound_speed + Real(4) / 3 * p.strength.shear_modulus;
+  else if constexpr (std::is_same_v<Model, JCSolid>)
+    return p.eos.bulk_modulus + Real(4) / 3 * p.strength.shear_modulus;
   else
     return p.youngs_modulus;
 }

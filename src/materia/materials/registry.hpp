@@ -12,6 +12,7 @@
 #include "materia/materials/neo_hookean.hpp"
 #include "materia/materials/solid.hpp"
 #include "materia/materials/strength/j2.hpp"
+#include "materia/materials/strength/johnson_cook.hpp"
 #include "materia/materials/tait_fluid.hpp"
 
 namespace materia::materials {
@@ -25,7 +26,7 @@ using WholeModels = TypeList<LinearElastic, NeoHookean, TaitFluid, LinearInF, He
 /// Parts of a composed solid ([[material]] model = "solid" with [material.eos] and
 /// [material.strength] tables): every equation of state pairs with every strength model.
 using EquationsOfState = TypeList<eos::Linear, eos::MieGruneisen>;
-using StrengthModels = TypeList<strength::J2>;
+using StrengthModels = TypeList<strength::J2, strength::JohnsonCook>;
 // ---------------------------------------------------------------------------------------------
 
 namespace detail {

@@ -50,6 +50,7 @@ struct Solid {
     p.eos = read_params<Eos>(src.part("eos"));
     p.strength = read_params<Strength>(src.part("strength"));
     if constexpr (requires { p.eos.density; }) p.eos.density = p.density;
+    if constexpr (requires { p.strength.density; }) p.strength.density = p.density;
     if (src.has("viscosity")) {
       const ParamSource& v = src.part("viscosity");
       p.viscosity = read_declared<Viscosity>(v, viscosity_params);
@@ -66,6 +67,14 @@ struct Solid {
   using State = JoinedState<materials::State<Eos>, materials::State<Strength>>;
   static constexpr auto state_fields = join(state_field_array<Eos>(), state_field_array<Strength>());
   static constexpr auto node_fields = join(node_field_array<Eos>(), node_field_array<Strength>());
+
+  /// The history at t = 0: each part's initial_state where it has one (a temperature), else zero.
+  static State initial_state(const Params& p) {
+    State st{};
+    if constexpr (requires { Eos::initial_state(p.eos); }) st.first = Eos::initial_state(p.eos);
+    if constexpr (requires { Strength::initial_state(p.strength); }) st.second = Strength::initial_state(p.strength);
+    return st;
+  }
 
   template <int D>
   static void update(const Params& p, Real dt, PointState<D>& s, State& st) {

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "materia/core/error.hpp"
+#include "materia/materials/initial_state.hpp"
 #include "materia/scene/material_catalog.hpp"
 #include "materia/scene/obstacle_lattice.hpp"
 #include "materia/scene/scene.hpp"
@@ -364,6 +365,9 @@ std::unique_ptr<solver::Simulation<D>> build_simulation(const Scene& s) {
     for (auto& field : sim->fields) field.grid.add_column(std::string(f.name), f.components, f.summed);
   if constexpr (D == 3) build_obstacles(s, *sim);
   sim->groups = solver::group_by_material(*sim);
+  for (const auto& g : sim->groups)  // the models' history at t = 0 (a temperature)
+    materials::set_initial_state(s.materials[static_cast<std::size_t>(g.material)], sim->particles, g.particles.data(),
+                                 g.particles.size());
   sim->base_shift = with_shape(s.shape, []<class S>() { return S::base_shift; });
   solver::sort_particles(*sim);  // in grid-block order from the start (step 0 reorders)
   sim->timers = KernelTimers{};  // the timers count the steps only

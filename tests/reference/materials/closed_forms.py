@@ -331,7 +331,90 @@ update differs by O(dJ^2)); s from the J2 closed form; stored energy E + J q^2 /
               material, dim, dt, [(diag_L(-r, dim), 2000), (diag_L(r, dim), 1500)], checks, 1e-7, 1e10)
 
 
+# ---- Johnson-Cook in uniaxial strain: the steady rate state and the radial power-law path ------
+def jc_files():
+    """Two paths with closed forms (no heating: taylor_quinney = 0).
+    - linear EOS + Johnson-Cook with B = 0, C > 0 at a constant total rate r: once the transient
+      after yield has decayed (time constant A C / (2 G r), 5 steps here), every step takes
+      d eps_p = (2/3) r dt exactly, so q = A (1 + C ln((2/3) r / rate0)), s = q diag(2/3, -1/3, -1/3).
+    - Mie-Gruneisen + Johnson-Cook with C = 0, power-law hardening, monotonic compression: the
+      radial return is exact on a radial path, |q| = 2 G (|e| - 3/2 eps_p) = A + B eps_p^n."""
+    K, G, rho = 130e9, 46e9, 8960.0
+    A, C, r0 = 100e6, 0.05, 1.0
+    dt, r = 1e-8, -1000.0
+    n_steps = 1000
+    path = uniaxial_path([(r, n_steps)], dt)
+    q_ss = -A * (1 + C * math.log(2.0 / 3.0 * abs(r) / r0))
+    jc = ('{ model = "johnson_cook", shear_modulus = %s, a = %s, c = %s, reference_rate = %s, melt_temperature = 1356.0, '
+          'specific_heat = 383.0, taylor_quinney = 0.0 }')
+    for dim in (1, 3):
+        checks = []
+        for step in (50, 300, 600, 1000):
+            F, e = path[step]
+            q = 2 * G * e if step == 50 else q_ss  # elastic below yield (step 109), steady after
+            p = -K * math.log(F) / F
+            stored = 0.5 * K * math.log(F) ** 2 + F * q * q / (6 * G)
+            c = {"step": step, "stress": matrix(dim, 2 * q / 3 - p, -q / 3 - p), "strain_energy": stored}
+            checks.append(c)
+        write(f"johnson_cook_rate_steady_{dim}d.toml",
+              f"""Johnson-Cook (A = {A:g} Pa, B = 0, C = {C}, rate0 = {r0} 1/s, no heating) with the linear EOS
+in uniaxial compression along x ({dim}D) at L_xx = {r} 1/s. Closed form: elastic to step 109
+(q = 2 G e); once the transient after yield has decayed (time constant A C / (2 G |r|), 5 steps)
+every step takes d eps_p = 2/3 |r| dt exactly, so q = -A (1 + C ln(2/3 |r| / rate0)) =
+{q_ss:.6g} Pa; sigma = s - p I, p = -K ln(J)/J, s = q diag(2/3, -1/3, -1/3).""",
+              {"name": '"copper"', "model": '"solid"', "density": fmt(rho),
+               "eos": '{ model = "linear", bulk_modulus = %s }' % fmt(K),
+               "strength": jc % (fmt(G), fmt(A), fmt(C), fmt(r0))},
+              dim, dt, [(diag_L(r, dim), n_steps)], checks, 1e-9, A)
+
+    rho0, c0, s_, g0 = 8930.0, 3940.0, 1.489, 2.02
+    A, B, n = 90e6, 292e6, 0.31          # OFHC copper's A, B, n (Johnson & Cook 1985)
+    dt, r = 1e-7, -1000.0
+    n_steps = 2000
+    path = uniaxial_path([(r, n_steps)], dt)
+    Js = [F for F, _ in path]
+    Es = mg_energy_along(Js, rho0, c0, s_, g0)
+
+    def eps_p_at(e):
+        ae = abs(e)
+        if 2 * G * ae <= A:
+            return 0.0
+        lo, hi = 0.0, ae / 1.5
+        for _ in range(200):
+            mid = 0.5 * (lo + hi)
+            if 2 * G * (ae - 1.5 * mid) > A + B * mid ** n:
+                lo = mid
+            else:
+                hi = mid
+        return 0.5 * (lo + hi)
+
+    for dim in (1, 3):
+        checks = []
+        for step in (10, 20, 100, 500, 1000, 2000):
+            F, e = path[step]
+            ep = eps_p_at(e)
+            q = -2 * G * (abs(e) - 1.5 * ep)
+            p = mg_cold(F, rho0, c0, s_, g0) + g0 * Es[step]
+            stored = Es[step] + F * q * q / (6 * G)
+            checks.append({"step": step, "stress": matrix(dim, 2 * q / 3 - p, -q / 3 - p), "strain_energy": stored,
+                           "plastic_strain": ep})
+        write(f"johnson_cook_mie_gruneisen_power_law_{dim}d.toml",
+              f"""Johnson-Cook with power-law hardening (A = {A:g} Pa, B = {B:g} Pa, n = {n}; C = 0, no heating)
+and the Mie-Gruneisen EOS in uniaxial compression along x ({dim}D) to J = 0.819. Closed form: the
+radial return is exact on this radial path, |q| = 2 G (|e| - 3/2 eps_p) = A + B eps_p^n (solved for
+eps_p by bisection), e = sum dt L_xx; p = A(J) + Gamma0 E with E along the isentrope as in
+mie_gruneisen_j2_uniaxial_{dim}d.toml.""",
+              {"name": '"copper"', "model": '"solid"', "density": fmt(rho0),
+               "eos": '{ model = "mie_gruneisen", sound_speed = %s, slope = %s, gamma0 = %s }' % (fmt(c0), fmt(s_),
+                                                                                             fmt(g0)),
+               "strength": ('{ model = "johnson_cook", shear_modulus = %s, a = %s, b = %s, n = %s, '
+                            'melt_temperature = 1356.0, specific_heat = 383.0, taylor_quinney = 0.0 }')
+               % (fmt(G), fmt(A), fmt(B), fmt(n))},
+              dim, dt, [(diag_L(r, dim), n_steps)], checks, 1e-7, 1e10)
+
+
 if __name__ == "__main__":
+    jc_files()
     mg_files()
     j2_files()
     shear_files()

@@ -41,8 +41,7 @@ struct J2 {
   };
   static Params read(const ParamSource& src) {
     Params p = read_declared<Params>(src, params);
-    p.rate =
-        src.choice("rate", {"jaumann", "green_naghdi"}, "jaumann") == "jaumann" ? Rate::jaumann : Rate::green_naghdi;
+    p.rate = read_rate(src);
     return p;
   }
 
@@ -66,21 +65,30 @@ struct J2 {
   }
   static std::array<Real, 6> pack(const Mat<3>& m) { return {m(0, 0), m(1, 1), m(2, 2), m(0, 1), m(1, 2), m(0, 2)}; }
 
+  /// The elastic trial deviator s_n* + 2 G dt dev(D) in the frame the state keeps (the current one
+  /// for jaumann, the unrotated one for green_naghdi, with R the rotation of F = R U).
+  static Mat<3> trial_deviator(Rate rate, Real G, const Mat<3>& F, const Mat<3>& L, Real dt, const Mat<3>& s_n,
+                               Mat<3>& R) {
+    const Mat<3> d = deviator(sym(L));
+    if (rate == Rate::jaumann) {
+      const Mat<3> hw = (Real(0.5) * dt) * skew(L);
+      const Mat<3> Q = inverse(Mat<3>::identity() - hw) * (Mat<3>::identity() + hw);
+      return Q * s_n * transpose(Q) + (2 * G * dt) * d;
+    }
+    R = polar_rotation(F);
+    return s_n + (2 * G * dt) * (transpose(R) * d * R);
+  }
+  /// The options shared with the other hypoelastic strength models (rate).
+  static Rate read_rate(const ParamSource& src) {
+    return src.choice("rate", {"jaumann", "green_naghdi"}, "jaumann") == "jaumann" ? Rate::jaumann : Rate::green_naghdi;
+  }
+
   /// The deviatoric stress at the end of the step (Pa, current frame) from F (end of step) and L,
   /// the state advanced; plastic_work gets the plastic work per current volume (J/m^3).
   static Mat<3> deviatoric_stress(const Params& p, const Mat<3>& F, const Mat<3>& L, Real dt, State& st,
                                   Real& plastic_work) {
-    const Mat<3> d = deviator(sym(L));
-    const Mat<3> s_n = unpack(st.s);
-    Mat<3> R, trial;
-    if (p.rate == Rate::jaumann) {
-      const Mat<3> hw = (Real(0.5) * dt) * skew(L);
-      const Mat<3> Q = inverse(Mat<3>::identity() - hw) * (Mat<3>::identity() + hw);
-      trial = Q * s_n * transpose(Q) + (2 * p.shear_modulus * dt) * d;
-    } else {
-      R = polar_rotation(F);
-      trial = s_n + (2 * p.shear_modulus * dt) * (transpose(R) * d * R);
-    }
+    Mat<3> R;
+    const Mat<3> trial = trial_deviator(p.rate, p.shear_modulus, F, L, dt, unpack(st.s), R);
     const Real q_tr = std::sqrt(Real(1.5) * ddot(trial, trial));
     const Real yield = p.yield_stress + p.hardening_modulus * st.plastic_strain;
     Mat<3> s = trial;
