@@ -178,3 +178,72 @@ TEST(JohnsonCook, ParticlesStartAtTheInitialTemperature) {
 }
 
 }  // namespace
+
+namespace {
+
+/// von Mises q and det of the deviator of a 3 x 3 stress (invariants a rigid rotation keeps).
+std::pair<Real, Real> deviator_invariants(const Mat<3>& sigma) {
+  const Mat<3> s = mm::deviator(sigma);
+  return {std::sqrt(1.5 * materia::ddot(s, s)), materia::det(s)};
+}
+
+// Objectivity: a block sheared past yield, then spun rigidly through one turn (L = W, 20,000 steps),
+// keeps the invariants of its deviator to 1e-6 with both rates, for J2 and Johnson-Cook. (J is not
+// kept exactly: F = (I + dt W) F grows det F by (1 + dt^2 w^2) per step, a property of the F update.)
+template <class Solid>
+void spin_keeps_invariants(typename Solid::Params p, const char* what) {
+  for (auto rate : {mm::strength::J2::Rate::jaumann, mm::strength::J2::Rate::green_naghdi}) {
+    p.strength.rate = rate;
+    typename Solid::State st = Solid::initial_state(p);
+    Mat<3> F = Mat<3>::identity(), L, stress;
+    Real energy = 0, dissipated = 0;
+    const Real dt = 1e-6;
+    auto step = [&](const Mat<3>& l) {
+      F = F + dt * (l * F);
+      mm::PointState<3> s{F, l, 1.0, stress, energy, dissipated};
+      Solid::update(p, dt, s, st);
+    };
+    L(0, 1) = 2e3;  // simple shear to gamma = 0.2: past yield
+    for (int n = 0; n < 100; ++n) step(L);
+    EXPECT_GT(dissipated, 0) << what;
+    const auto before = deviator_invariants(stress);
+    const int steps = 20000;
+    const Real w = 2 * M_PI / (steps * dt);
+    Mat<3> W;
+    W(0, 1) = -w, W(1, 0) = w;
+    const Real d0 = dissipated;
+    const Mat<3> s0 = mm::deviator(stress);
+    SCOPED_TRACE(std::string(what) + (rate == mm::strength::J2::Rate::jaumann ? " jaumann" : " green_naghdi"));
+    // A quarter turn rotates the deviator with the body: s = Q s0 Q^T, Q the rotation by pi/2 about z.
+    for (int n = 0; n < steps / 4; ++n) step(W);
+    Mat<3> Q;
+    Q(0, 1) = -1, Q(1, 0) = 1, Q(2, 2) = 1;
+    const Mat<3> rotated = Q * s0 * materia::transpose(Q), s_quarter = mm::deviator(stress);
+    for (int k = 0; k < 9; ++k) EXPECT_NEAR(s_quarter.c[k], rotated.c[k], 1e-6 * before.first) << "component " << k;
+    for (int n = steps / 4; n < steps; ++n) step(W);
+    const auto after = deviator_invariants(stress);
+    EXPECT_NEAR(after.first, before.first, 1e-6 * before.first);
+    EXPECT_NEAR(after.second, before.second, 1e-6 * std::abs(before.second) + 1e-6 * std::pow(before.first, 3));
+    EXPECT_EQ(dissipated, d0);  // a rigid spin does no plastic work
+  }
+}
+
+TEST(Objectivity, ARigidSpinKeepsThePlasticDeviator) {
+  using J2Solid = mm::Solid<mm::eos::Linear, mm::strength::J2>;
+  J2Solid::Params j2;
+  j2.density = 8930, j2.eos.bulk_modulus = 1.3e11, j2.strength = {4.6e10, 1.2e8, 1e8, mm::strength::J2::Rate::jaumann};
+  spin_keeps_invariants<J2Solid>(j2, "j2");
+  using JCSolid = mm::Solid<mm::eos::Linear, mm::strength::JohnsonCook>;
+  JCSolid::Params jc;
+  jc.density = 8960, jc.eos.bulk_modulus = 1.3e11, jc.strength = copper();
+  // Without the rate term: with it the rate-hardened stress relaxes to the static yield stress as
+  // soon as the plastic rate stops (the plastic rate is the model's), which a spin does not cause.
+  // And without heating: the return takes the thermal factor at T_n, so the stress the last shear
+  // step left sits 5e-5 above the surface of the temperature that step produced, and the next step
+  // relaxes it (the explicit thermal coupling), which is not what this test is about.
+  jc.strength.c = 0;
+  jc.strength.taylor_quinney = 0;
+  spin_keeps_invariants<JCSolid>(jc, "johnson_cook");
+}
+
+}  // namespace
