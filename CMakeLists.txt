@@ -59,6 +59,7 @@ set(MATERIA_SOURCES
   src/materia/scene/suggest.cpp
   src/materia/scene/reader.cpp
   src/materia/scene/material_catalog.cpp
+  src/materia/scene/material_presets.cpp
   src/materia/scene/overrides.cpp
   src/materia/scene/load.cpp
   src/materia/scene/contact_reader.cpp

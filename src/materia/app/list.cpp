@@ -5,6 +5,7 @@
 #include <string>
 
 #include "materia/scene/material_catalog.hpp"
+#include "materia/scene/material_presets.hpp"
 #include "materia/scene/scene.hpp"
 #include "materia/scene/suggest.hpp"
 
@@ -53,6 +54,9 @@ int list(const std::string& topic) {
     std::printf(
         "\nElastic constants: exactly one pair of youngs_modulus + poisson_ratio, bulk_modulus + shear_modulus,\n"
         "or lame_lambda + shear_modulus.\n");
+    std::printf("\nPresets ([[material]] preset = NAME; the table's own keys override the preset's):\n");
+    for (const auto& p : scene::material_presets())
+      std::printf("\n  %s\n  %s\n    source: %s\n", p.name.c_str(), p.summary.c_str(), p.source.c_str());
   } else if (topic == "shapes") {
     std::printf("Shape functions (simulation.shape) [default bspline2]:\n");
     rows(scene::shape_choices);

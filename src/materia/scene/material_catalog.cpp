@@ -10,6 +10,7 @@
 
 #include "materia/core/error.hpp"
 #include "materia/materials/wave_speed.hpp"
+#include "materia/scene/material_presets.hpp"
 #include "materia/scene/suggest.hpp"
 
 namespace materia::scene {
@@ -163,6 +164,7 @@ const std::vector<ModelInfo>& material_catalog() {
 }
 
 materials::Material parse_material(toml::table& t, const std::string& file, int dim, Real cell_size) {
+  apply_material_preset(t, file);  // preset = "NAME": its keys under the table's own
   std::vector<std::string> models = names_of(mm::WholeModels{});
   models.push_back("solid");
   // Every key any model takes, so that the name and model can be read before the model is known.
