@@ -110,6 +110,15 @@ def assert_run(rep, label, m, bands=True):
              [round(m["hist"][0]["r_area"] * 1e3, 4), round(m["mass"] / (RHO * math.pi * R0**2 * L0 / 4), 5)])
 
 
+def assert_regression(rep, label, m, bounds):
+    """The radius and length at 80 us against bounds {"R": (value, tol), "L": (value, tol)} (m)."""
+    for key, name in (("R", "r_area"), ("L", "length")):
+        want, tol = bounds[key]
+        got = m["end"][name]
+        rep.regression(f"{label}: {key} at 80 us (mm; measured - not a physics target)", round(got * 1e3, 4),
+                       f"{want * 1e3} +- {tol * 1e3}", abs(got - want) <= tol)
+
+
 def main():
     args = mv.parse_args(__doc__.split("\n")[0])
     rep = mv.Report(CASE, args)
@@ -123,11 +132,7 @@ def main():
                     abs(m["ke0"] / ke_exact - 1) < 1e-12)
         assert_run(rep, f"h = {h * 1e3:g} mm (R0/h = {R0 / h:.1f}), slip floor", m)
         if h in REGRESSION:
-            for key, name in (("R", "r_area"), ("L", "length")):
-                want, tol = REGRESSION[h][key]
-                got = m["end"][name]
-                rep.regression(f"h = {h * 1e3:g} mm: {key} at 80 us (mm; measured - not a physics target)",
-                               round(got * 1e3, 4), f"{want * 1e3} +- {tol * 1e3}", abs(got - want) <= tol)
+            assert_regression(rep, f"h = {h * 1e3:g} mm", m, REGRESSION[h])
     if len(cfg["h"]) > 1:
         hs = cfg["h"]
         for name in ("r_area", "length"):
@@ -138,11 +143,7 @@ def main():
     mc = run(args, f"contact_h{hc * 1e3:g}mm", hc, sets=['grid.boundary.z_min="contact"'])
     assert_run(rep, f"h = {hc * 1e3:g} mm, one-sided contact floor", mc, bands=R0 / hc >= 8)
     if hc in REGRESSION_CONTACT:
-        for key, name in (("R", "r_area"), ("L", "length")):
-            want, tol = REGRESSION_CONTACT[hc][key]
-            got = mc["end"][name]
-            rep.regression(f"h = {hc * 1e3:g} mm, contact floor: {key} at 80 us (mm; measured - not a physics target)",
-                           round(got * 1e3, 4), f"{want * 1e3} +- {tol * 1e3}", abs(got - want) <= tol)
+        assert_regression(rep, f"h = {hc * 1e3:g} mm, contact floor", mc, REGRESSION_CONTACT[hc])
     rep.info(f"h = {hc * 1e3:g} mm, contact floor: deepest point below the wall (mm)",
              round(min(x["z_min"] for x in mc["hist"]) * 1e3, 4))
     rep.data = {"runs": {str(h): runs[h] for h in runs}, "contact": mc}
