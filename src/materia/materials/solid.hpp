@@ -82,8 +82,9 @@ struct Solid {
     const Real J = det(F);
     Real plastic_work = 0;
     const Mat<3> dev = Strength::deviatoric_stress(p.strength, F, L, dt, st.second, plastic_work);
-    // F was advanced as F_{n+1} = (I + dt L) F_n, so J_n = J / det(I + dt L).
-    const Real J_old = J / det(Mat<3>::identity() + dt * L);
+    // F was advanced as F_{n+1} = (I + dt L) F_n, so J_n = J / det(I + dt L); only an EOS with
+    // history and the viscosity's work need it.
+    const Real J_old = has_state<Eos> || p.viscosity.on ? J / det(Mat<3>::identity() + dt * L) : J;
     const Real q = p.viscosity.on
                        ? p.viscosity.pressure(p.density / J, std::sqrt(Eos::rho0_c2(p.eos, J) / p.density), trace(L))
                        : Real(0);
@@ -103,7 +104,7 @@ struct Solid {
     const Real volume = s.volume0 * J;
     s.strain_energy = s.volume0 * stored + volume * Strength::stored_energy_density(p.strength, dev);
     s.dissipated_energy += volume * plastic_work;
-    if (!(has_state<Eos> && heats)) s.dissipated_energy += s.volume0 * q_work;
+    if (q > 0 && !(has_state<Eos> && heats)) s.dissipated_energy += s.volume0 * q_work;
   }
 
   /// c = sqrt((rho0 dp/drho + 4/3 G J) / rho0) (m/s): the elastic longitudinal wave speed, rho = rho0 / J.

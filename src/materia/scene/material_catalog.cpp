@@ -145,14 +145,13 @@ const std::vector<ModelInfo>& material_catalog() {
     solid.params.push_back({"eos", "table", choices(names_of(mm::EquationsOfState{})), ""});
     solid.params.push_back({"strength", "table", choices(names_of(mm::StrengthModels{})), ""});
     using AnySolid = mm::Solid<mm::eos::Linear, mm::strength::J2>;
-    std::string visc = "artificial bulk viscosity (optional; off without it): {";
-    for (const auto& p : AnySolid::viscosity_params) visc += " " + std::string(p.key) + ",";
-    visc.back() = ' ';
-    visc += "}: ";
-    for (const auto& p : AnySolid::viscosity_params)
-      visc += std::string(p.key) + " = " +
-              (p.shown_default.empty() ? number(p.fallback) : std::string(p.shown_default)) +
-              (&p == &AnySolid::viscosity_params[std::size(AnySolid::viscosity_params) - 1] ? "" : "; ");
+    std::string keys, defaults;
+    for (const auto& p : AnySolid::viscosity_params) {
+      const std::string value = p.shown_default.empty() ? number(p.fallback) : std::string(p.shown_default);
+      keys += (keys.empty() ? "" : ", ") + std::string(p.key);
+      defaults += (defaults.empty() ? "" : "; ") + std::string(p.key) + " = " + value;
+    }
+    const std::string visc = "artificial bulk viscosity (optional; off without it): { " + keys + " }: " + defaults;
     solid.params.push_back({"viscosity", "table", visc, ""});
     c.push_back(solid);
     mm::for_each_type(mm::EquationsOfState{}, [&](auto t) { c.push_back(info_of<typename decltype(t)::type>("eos")); });

@@ -130,7 +130,8 @@ struct JohnsonCook {
       if (q_tr > y0) {
         Real lo = 0, hi = q_tr / (3 * G), d = (q_tr - y0) / (3 * G + std::min(slope, Real(1e3) * G));
         Real y = y0;
-        for (int it = 0; it < 200; ++it) {
+        bool converged = false;
+        for (int it = 0; it < 200 && !converged; ++it) {
           if (!(d > lo && d < hi)) d = Real(0.5) * (lo + hi);
           y = flow_stress(p, st.plastic_strain, d, dt, theta, slope);
           const Real g = q_tr - 3 * G * d - y;
@@ -138,11 +139,13 @@ struct JohnsonCook {
             lo = d;
           else
             hi = d;
-          if (std::abs(g) <= Real(1e-13) * q_tr || hi - lo <= Real(1e-16) * hi) break;
-          d -= g / (-3 * G - slope);
+          converged = std::abs(g) <= Real(1e-13) * q_tr || hi - lo <= Real(1e-16) * hi;
+          if (!converged) d -= g / (-3 * G - slope);
         }
-        if (!(d >= lo && d <= hi)) d = Real(0.5) * (lo + hi);  // not converged in 200 steps: the bracket's middle
-        y = flow_stress(p, st.plastic_strain, d, dt, theta, slope);
+        if (!converged) {  // not in 200 steps: the bracket's middle
+          if (!(d >= lo && d <= hi)) d = Real(0.5) * (lo + hi);
+          y = flow_stress(p, st.plastic_strain, d, dt, theta, slope);
+        }
         s = (1 - 3 * G * d / q_tr) * trial;
         st.plastic_strain += d;
         plastic_work = y * d;
